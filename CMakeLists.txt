@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.22)
+project(ambsynth VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- Options (all in one place) -------------------------------------------
+option(BUILD_TESTING "Build the GoogleTest suites" ON)
+option(AMBSYNTH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(AMBSYNTH_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# ---- Dependencies (Debian packages; see README "Dependencies") --------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_path(LAPACKE_INCLUDE_DIR lapacke.h PATHS /usr/include /usr/include/x86_64-linux-gnu REQUIRED)
+find_library(LAPACKE_LIB lapacke REQUIRED)
+find_library(OPENBLAS_LIB openblas REQUIRED)
+find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATHS /usr/include/suitesparse REQUIRED)
+find_library(UMFPACK_LIB umfpack REQUIRED)
+find_library(AMD_LIB amd REQUIRED)
+find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
+
+set(AMBSYNTH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+    -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+if(AMBSYNTH_WERROR)
+  list(APPEND AMBSYNTH_WARNINGS -Werror)
+endif()
+
+# ---- Core library ------------------------------------------------------------
+file(GLOB_RECURSE AMBSYNTH_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/linalg/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/rotor/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc)
+add_library(ambsynth_core ${AMBSYNTH_SOURCES})
+add_library(ambsynth::core ALIAS ambsynth_core)
+target_include_directories(ambsynth_core
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${LAPACKE_INCLUDE_DIR} ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(ambsynth_core
+  PUBLIC Eigen3::Eigen fmt::fmt
+  PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
+          ${UMFPACK_LIB} ${AMD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACKE_LIB} ${OPENBLAS_LIB})
+target_compile_options(ambsynth_core PRIVATE ${AMBSYNTH_WARNINGS})
+# Eigen must not silently fall back to its own dense eigen-solvers for us; we call LAPACK directly.
+target_compile_definitions(ambsynth_core PUBLIC EIGEN_MPL2_ONLY)
+
+# ---- CLI ---------------------------------------------------------------------
+add_executable(ambsynth src/cli/main.cc)
+target_include_directories(ambsynth PRIVATE ${CLI11_INCLUDE_DIR})
+target_link_libraries(ambsynth PRIVATE ambsynth::core nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_options(ambsynth PRIVATE ${AMBSYNTH_WARNINGS})
+
+# ---- Tests -------------------------------------------------------------------
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

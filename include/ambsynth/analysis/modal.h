@@ -1,0 +1,146 @@
+// Open-loop modal analysis of the structure at a spin speed.
+//
+// Problem: (lambda^2 M + lambda (C + Omega G) + K) v = 0 on the free DOFs.
+//
+// Numerics (see README "Numerics"): the assembled first-order matrix of a
+// fine FE mesh has a norm of order omega_max^2 (1e18 with lumped masses and
+// short elements), and dense dgeev on it gives absolute eigenvalue errors of
+// eps * ||A||, enough to invent unstable low modes. ambsynth therefore
+//  1. computes a real, speed-independent modal basis once per structure
+//     (M-orthonormal eigenvectors of K) from the *inverse* symmetric pencil
+//     M phi = mu (K + sigma M) phi, mu = 1/(omega^2 + sigma), whose low modes
+//     are the largest mu and are computed to relative accuracy even when M
+//     has tiny (lumped rotary) entries;
+//  2. projects M, K, C and G onto the first n modes (so gyroscopic and
+//     damping coupling between retained modes is kept at every speed) and
+//     solves the 2n first-order problem in the scaled state
+//     [S y, y'] with S = diag(omega_k), whose norm is omega_max, not
+//     omega_max^2, with LAPACK dgeevx (balanced);
+//  3. checks convergence in n by solving again with fewer modes and reports
+//     the largest relative change of the in-band eigenvalues;
+//  4. refines every reported eigenpair on the full sparse quadratic problem
+//     by nonlinear inverse iteration (complex sparse LU, UMFPACK), so the
+//     reported backward error
+//        ||Q(lambda) v|| / ((|lambda|^2 ||M|| + |lambda| ||C + Omega G|| + ||K||) ||v||)
+//     (1-norms) is that of the full model, near machine precision.
+//
+// Eigenvalues lambda = sigma + j omega are reported with omega >= 0:
+// f = omega / 2 pi, damping ratio zeta = -sigma / |lambda|, log dec =
+// -2 pi sigma / omega. Whirl is forward when every node with a visible orbit
+// turns x -> y (with the spin), backward when every such node turns the other
+// way, mixed otherwise (also for planar orbits and real eigenvalues).
+// At Omega = 0 an isotropic rotor has double eigenvalues; each such pair is
+// rotated within its eigenspace into its forward and backward members, so
+// Campbell tracking starts from circular shapes.
+#pragma once
+
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "ambsynth/rotor/rotor_model.h"
+
+namespace ambsynth {
+
+enum class Whirl { kForward, kBackward, kMixed };
+std::string ToString(Whirl w);
+
+struct ModalOptions {
+  /// Upper end of the band of reported modes (Hz); <= 0: all modes of the basis.
+  double max_frequency_hz = 0.0;
+  /// Retained structural modes; 0: all basis modes up to 3x the band (at least
+  /// the in-band count + 10, at most 400).
+  int modes = 0;
+  /// Modes of the coarser level of the convergence check; 0: about 2/3 of `modes`.
+  int check_modes = 0;
+  /// Shift of the inverse pencil (rad/s)^2; <= 0: (2 pi 10 Hz)^2.
+  double shift = 0.0;
+  /// Refine reported eigenpairs on the full model.
+  bool refine = true;
+  int max_refine_iterations = 8;
+};
+
+struct Mode {
+  std::complex<double> lambda;  ///< 1/s
+  double freq_hz = 0.0;
+  double damping_ratio = 0.0;
+  double logdec = 0.0;
+  Whirl whirl = Whirl::kMixed;
+  Eigen::VectorXcd shape;  ///< full DOF vector, max translation = 1 (real)
+  double backward_error = 0.0;
+  bool refined = false;
+  /// |lambda(n modes) - lambda(check modes)| / |lambda|; NaN if not matched.
+  double convergence_change = 0.0;
+};
+
+struct ModalResult {
+  double speed = 0.0;  ///< rad/s
+  std::vector<Mode> modes;  ///< ascending frequency
+  double max_convergence_change = 0.0;
+  double max_backward_error = 0.0;
+  int retained_modes = 0;
+  int check_modes = 0;
+  bool ok = true;
+  std::string message;
+};
+
+/// Fills freq, damping ratio and log dec from lambda.
+void FillModalQuantities(Mode* mode);
+
+/// Whirl of a full-DOF shape.
+Whirl ClassifyWhirl(const Eigen::VectorXcd& shape, int nodes);
+
+/// |a^H b|^2 / (|a|^2 |b|^2), translational DOFs only.
+double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);
+
+/// Speed-independent modal basis and projected matrices of a structure; then
+/// Solve(Omega) per speed. Immutable after construction: Solve is const and
+/// may run on several threads.
+class ModalSolver {
+ public:
+  /// Builds the basis for the model's K (or for `K_override`, full size, when
+  /// given: the UCS map swaps bearing stiffnesses).
+  ModalSolver(const RotorModel& model, const ModalOptions& options);
+  ModalSolver(const RotorModel& model, const ModalOptions& options,
+              const SparseMatrixD& K_full, const SparseMatrixD& C_full);
+  ~ModalSolver();
+
+  ModalResult Solve(double omega) const;
+
+  const RotorModel& model() const { return model_; }
+  const ModalOptions& options() const { return options_; }
+  int retained_modes() const { return n_; }
+  int check_modes() const { return n_check_; }
+  /// Basis natural frequencies squared (rad/s)^2, ascending (all computed).
+  const Eigen::VectorXd& basis_omega2() const { return omega2_; }
+  const Eigen::MatrixXd& basis() const { return phi_; }
+  /// Projected gyroscopic matrix (n x n).
+  const Eigen::MatrixXd& reduced_G() const { return Gr_; }
+  bool ok() const { return ok_; }
+  const std::string& message() const { return message_; }
+
+  /// Eigenvalues of the reduced first-order problem with the first m modes
+  /// (all of them, both signs of omega).
+  Eigen::VectorXcd ReducedEigenvalues(double omega, int m) const;
+
+ private:
+  void Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full);
+  struct Refiner;
+
+  const RotorModel& model_;
+  ModalOptions options_;
+  SparseMatrixD Mf_, Kf_, Cf_, Gf_;  // free-DOF matrices
+  double norm_M_ = 0, norm_K_ = 0, norm_C_ = 0, norm_G_ = 0;
+  Eigen::MatrixXd phi_;     // free x all basis modes
+  Eigen::VectorXd omega2_;  // all basis modes
+  Eigen::MatrixXd Cr_, Gr_;  // n x n
+  double shift_ = 0.0;
+  int n_ = 0, n_check_ = 0;
+  bool ok_ = true;
+  std::string message_;
+};
+
+}  // namespace ambsynth

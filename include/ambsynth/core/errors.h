@@ -1,0 +1,61 @@
+// Error types of ambsynth.
+//
+// Bad user input is reported with InputError: it carries the source location
+// (file, line, column, 1-based), the offending key and value, and renders as
+//   file:line:col: error: <message> (key 'k', value 'v')
+// The CLI maps InputError to exit code 2. A broken internal assumption is an
+// AMB_CHECK failure (InternalError, exit code 3). Numerical non-convergence is
+// never an exception: it is a status in the analysis Result.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace ambsynth {
+
+/// Where a value came from: a file position, or "<command line>" for --set.
+struct SourceMark {
+  std::string file;  ///< path as given by the user (or "<command line>")
+  int line = 0;      ///< 1-based; 0 when unknown
+  int col = 0;       ///< 1-based; 0 when unknown
+
+  /// "file:line:col", or just "file" when the position is unknown.
+  std::string ToString() const;
+};
+
+/// Bad input: a config value, a file, a command-line argument.
+class InputError : public std::runtime_error {
+ public:
+  InputError(SourceMark mark, std::string message, std::string key = {}, std::string value = {});
+
+  const SourceMark& mark() const { return mark_; }
+  const std::string& message() const { return message_; }
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+
+ private:
+  static std::string Render(const SourceMark& mark, const std::string& message,
+                            const std::string& key, const std::string& value);
+  SourceMark mark_;
+  std::string message_;
+  std::string key_;
+  std::string value_;
+};
+
+/// A broken internal invariant (a bug in ambsynth, not in the input).
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+namespace internal {
+[[noreturn]] void CheckFailed(const char* expr, const char* file, int line, const std::string& msg);
+}  // namespace internal
+
+}  // namespace ambsynth
+
+/// Always-on internal check: throws InternalError with the expression and location.
+#define AMB_CHECK(cond, msg)                                                   \
+  do {                                                                         \
+    if (!(cond)) ::ambsynth::internal::CheckFailed(#cond, __FILE__, __LINE__, (msg)); \
+  } while (false)

@@ -1,0 +1,86 @@
+// Physical quantities with units, as written in study configs.
+//
+// Inside ambsynth every value is SI: m, kg, s, A, K, N, Pa, V, ohm, H, T.
+// Angles are dimensionless radians; "rev" and "cycle" are 2*pi rad, so
+// frequencies are always angular: "50 Hz" parses to 314.159 rad/s and
+// "20000 rpm" to 2094.395 rad/s. Analyses convert back to Hz/rpm only when
+// they write tables.
+//
+// Grammar of a quantity string:  NUMBER [UNIT]
+//   UNIT  := TERM (('*' | '/' | '.') TERM)*      e.g. "kg/m^3", "N*s/m", "lbf/in"
+//   TERM  := NAME ['^' INT]                       e.g. "m^3", "s^-1"
+// Each '/' divides only the term that follows it ("W/m^2/K" = W m^-2 K^-1).
+// NAME is a unit from the table in units.cc, optionally with an SI prefix
+// (G, M, k, m, u/µ, n) for the SI units that take one. An unknown unit, a
+// dimension other than the expected one, or a malformed number is an error.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace ambsynth {
+
+/// Exponents of the SI base dimensions (length, mass, time, current, temperature).
+struct Dimension {
+  std::array<int, 5> exp{0, 0, 0, 0, 0};
+
+  bool operator==(const Dimension& o) const { return exp == o.exp; }
+  bool operator!=(const Dimension& o) const { return exp != o.exp; }
+  Dimension operator*(const Dimension& o) const;
+  Dimension operator/(const Dimension& o) const;
+  Dimension Pow(int p) const;
+
+  /// A readable form: "m", "kg m^-3", "1" for dimensionless.
+  std::string ToString() const;
+};
+
+/// Named dimensions used by the config schema.
+namespace dim {
+Dimension None();          ///< dimensionless (also angles, in rad)
+Dimension Length();        ///< m
+Dimension Mass();          ///< kg
+Dimension Time();          ///< s
+Dimension Current();       ///< A
+Dimension Frequency();     ///< rad/s (angular frequency and spin speed)
+Dimension Area();          ///< m^2
+Dimension Density();       ///< kg/m^3
+Dimension Pressure();      ///< Pa (moduli)
+Dimension Stiffness();     ///< N/m
+Dimension Damping();       ///< N s/m
+Dimension RotStiffness();  ///< N m/rad
+Dimension RotDamping();    ///< N m s/rad
+Dimension Inertia();       ///< kg m^2
+Dimension Force();         ///< N
+Dimension MassLength();    ///< kg m (imbalance)
+Dimension Voltage();       ///< V
+Dimension Resistance();    ///< ohm
+Dimension Inductance();    ///< H
+Dimension FluxDensity();   ///< T
+}  // namespace dim
+
+/// A parsed quantity: value in SI and its dimension.
+struct Quantity {
+  double value = 0.0;
+  Dimension dimension;
+};
+
+/// Parses "NUMBER [UNIT]". Throws std::invalid_argument with a readable
+/// message ("unknown unit 'mmm'", "malformed number") on failure.
+Quantity ParseQuantity(std::string_view text);
+
+/// Parses and checks the dimension; a bare number is taken as SI in the
+/// expected dimension. Throws std::invalid_argument on a unit of the wrong
+/// dimension ("expected a stiffness [kg s^-2], got [kg]").
+double ParseQuantityAs(std::string_view text, const Dimension& expected);
+
+/// Human name of a dimension for messages ("stiffness (N/m)").
+std::string DimensionName(const Dimension& d);
+
+/// Conversions used by writers.
+constexpr double kPi = 3.14159265358979323846;
+inline double RadPerSecToRpm(double w) { return w * 60.0 / (2.0 * kPi); }
+inline double RpmToRadPerSec(double rpm) { return rpm * 2.0 * kPi / 60.0; }
+inline double RadPerSecToHz(double w) { return w / (2.0 * kPi); }
+
+}  // namespace ambsynth

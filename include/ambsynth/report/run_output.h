@@ -1,0 +1,30 @@
+// Writes a run directory atomically: everything goes to a staging directory
+// next to the target, which is renamed into place only when complete, so a
+// failed or killed run never leaves a half-written result directory.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ambsynth/study/runner.h"
+
+namespace ambsynth {
+
+struct RunOutputInfo {
+  std::string study_file;
+  std::string run_id;
+  std::vector<std::string> overrides;
+  std::string config_hash;
+};
+
+/// A run id "YYYYMMDDTHHMMSSZ-xxxxxxxx" from the current UTC time and a hash.
+std::string MakeRunId(const std::string& config_hash);
+
+/// FNV-1a 64-bit hash of a text, as 16 hex digits.
+std::string HashText(const std::string& text);
+
+/// Writes all tables and summary.json to `dir` (replacing an existing run there).
+void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& results,
+                       const RunOutputInfo& info);
+
+}  // namespace ambsynth

@@ -1,0 +1,94 @@
+// The merged configuration tree of a study.
+//
+// A study file is parsed (yaml-cpp) into ConfigNode values that keep, for
+// every node, the file and line:column it came from, so any later error can
+// point at the user's text. Two mechanisms build the merged tree:
+//
+//  * include: a mapping that contains the key `include: PATH` is replaced by
+//    the mapping loaded from PATH (relative to the including file), with the
+//    other keys of the including mapping overriding the included ones
+//    (recursively for nested mappings). Includes nest; a cycle is an error.
+//
+//  * overrides: ApplyOverride(root, "a.b.2.c", "3 mm") replaces one scalar by
+//    its dotted path. A path segment addresses a mapping key, a sequence
+//    index (0-based), or the sequence element whose `name` equals the
+//    segment (e.g. "model.springs.brgA.k"). Overrides may create a missing
+//    leaf key in an existing mapping but never a new intermediate node; the
+//    sweep engine uses the same call.
+//
+// The typed schema lives in study/study_config.h; model headers never see
+// this tree or yaml-cpp.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ambsynth/core/errors.h"
+
+namespace ambsynth {
+
+class ConfigNode {
+ public:
+  enum class Kind { kNull, kScalar, kMap, kSeq };
+
+  ConfigNode() = default;
+  static ConfigNode Scalar(std::string value, SourceMark mark);
+  static ConfigNode Map(SourceMark mark);
+  static ConfigNode Seq(SourceMark mark);
+
+  Kind kind() const { return kind_; }
+  bool IsNull() const { return kind_ == Kind::kNull; }
+  bool IsScalar() const { return kind_ == Kind::kScalar; }
+  bool IsMap() const { return kind_ == Kind::kMap; }
+  bool IsSeq() const { return kind_ == Kind::kSeq; }
+  const SourceMark& mark() const { return mark_; }
+  const std::string& scalar() const { return scalar_; }
+
+  // Mappings keep insertion order.
+  const std::vector<std::pair<std::string, ConfigNode>>& entries() const { return entries_; }
+  std::vector<std::pair<std::string, ConfigNode>>& mutable_entries() { return entries_; }
+  const ConfigNode* Find(const std::string& key) const;
+  ConfigNode* FindMutable(const std::string& key);
+  const SourceMark* KeyMark(const std::string& key) const;
+  void Set(const std::string& key, ConfigNode value, SourceMark key_mark);
+  void Erase(const std::string& key);
+
+  // Sequences.
+  const std::vector<ConfigNode>& items() const { return items_; }
+  std::vector<ConfigNode>& mutable_items() { return items_; }
+  void Append(ConfigNode value) { items_.push_back(std::move(value)); }
+
+  /// Short text of the node for messages: the scalar, or "{...}"/"[...]".
+  std::string Describe() const;
+
+ private:
+  Kind kind_ = Kind::kNull;
+  SourceMark mark_;
+  std::string scalar_;
+  std::vector<std::pair<std::string, ConfigNode>> entries_;
+  std::vector<SourceMark> key_marks_;
+  std::vector<ConfigNode> items_;
+};
+
+/// Loads a YAML file with includes resolved. Throws InputError for a missing
+/// file, a YAML syntax error (with its line:column) or an include cycle.
+ConfigNode LoadConfigFile(const std::string& path);
+
+/// Parses YAML text (for tests); `name` is used as the file name in marks.
+ConfigNode LoadConfigString(const std::string& text, const std::string& name,
+                            const std::string& base_dir = ".");
+
+/// Applies "PATH=VALUE" (as given to --set). Throws InputError naming the
+/// path when it does not resolve.
+void ApplyOverride(ConfigNode* root, const std::string& assignment);
+void ApplyOverride(ConfigNode* root, const std::string& path, const std::string& value);
+
+/// Edit distance used for "did you mean" hints.
+int EditDistance(const std::string& a, const std::string& b);
+
+/// The closest candidate within a small edit distance, or "".
+std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace ambsynth

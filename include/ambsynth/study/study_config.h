@@ -1,0 +1,91 @@
+// Typed study configuration and its strict loader.
+//
+// Schema (keys; values may carry units, see core/units.h):
+//
+//   study:    {name, description}
+//   model:    a rotor model (usually `include: ../configs/rotors/X.yaml`):
+//     name
+//     materials: [{name, E, nu | G, density}]
+//     bodies:    [{name, spinning, mass: consistent|lumped, z0,
+//                  sections: [{length, outer_diameter, inner_diameter, material,
+//                              elements, shear_coefficient, added_mass_per_length}]
+//                  | import: {M, K, C, G, dof_map}}]
+//     disks:     [{node, mass, Id, Ip} | {node, material, outer_diameter, inner_diameter, width}]
+//     point_masses: [{node, mass}]
+//     springs:   [{name, node, to (node number or "ground"), k | kxx kxy kyx kyy,
+//                  c | cxx cxy cyx cyy, k_tilt, c_tilt}]
+//     constraints: [{node, dofs: [x, y, a, b]} | {node, type: pinned | fixed}]
+//   numerics: {modes, check_modes, modal_shift, refine, short_element_ratio}
+//   analyses:
+//     modal:           {speed | speeds, max_frequency, shapes}
+//     campbell:        {speeds, max_frequency, mac_threshold}
+//     critical_speeds: {harmonics: [1, 2, ...]}
+//     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
+//   A speed or stiffness GRID is a list of values or {from, to, points, scale: linear | log}.
+//
+// Node numbers are global and 1-based, body after body in the order listed.
+// Every error is an InputError at the offending value; nothing is half-loaded.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ambsynth/analysis/campbell.h"
+#include "ambsynth/rotor/rotor_model.h"
+#include "ambsynth/study/config_tree.h"
+
+namespace ambsynth {
+
+struct ModalAnalysisSpec {
+  bool enabled = false;
+  std::vector<double> speeds;  ///< rad/s
+  double max_frequency_hz = 0.0;
+  bool shapes = true;
+};
+
+struct CampbellSpec {
+  bool enabled = false;
+  std::vector<double> speeds;  ///< rad/s
+  double max_frequency_hz = 0.0;
+  double mac_threshold = 0.5;
+};
+
+struct CriticalSpeedsSpec {
+  bool enabled = false;
+  std::vector<int> harmonics;
+};
+
+struct UcsSpec {
+  bool enabled = false;
+  UcsOptions options;
+};
+
+struct NumericsSpec {
+  int modes = 0;
+  int check_modes = 0;
+  double modal_shift = 0.0;  ///< (rad/s)^2
+  bool refine = true;
+};
+
+struct Study {
+  std::string name;
+  std::string description;
+  std::string file;  ///< path of the study file
+  RotorModelSpec model;
+  NumericsSpec numerics;
+  ModalAnalysisSpec modal;
+  CampbellSpec campbell;
+  CriticalSpeedsSpec critical_speeds;
+  UcsSpec ucs;
+};
+
+/// Builds the typed study from a merged tree (after overrides).
+Study ParseStudy(const ConfigNode& root, const std::string& file);
+
+/// Loads a study file, applies "--set PATH=VALUE" overrides in order, parses.
+Study LoadStudy(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The rotor-model part alone (used by ParseStudy and by component tests).
+RotorModelSpec ParseRotorModel(const ConfigNode& node);
+
+}  // namespace ambsynth

@@ -1,0 +1,367 @@
+#include "ambsynth/analysis/modal.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/SparseCore>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "ambsynth/core/errors.h"
+#include "ambsynth/core/units.h"
+#include "ambsynth/linalg/dense_eigen.h"
+
+namespace ambsynth {
+
+using cd = std::complex<double>;
+using SparseMatrixC = Eigen::SparseMatrix<cd>;
+
+std::string ToString(Whirl w) {
+  switch (w) {
+    case Whirl::kForward: return "forward";
+    case Whirl::kBackward: return "backward";
+    case Whirl::kMixed: return "mixed";
+  }
+  return "mixed";
+}
+
+void FillModalQuantities(Mode* m) {
+  const double s = m->lambda.real(), w = std::abs(m->lambda.imag());
+  const double mag = std::abs(m->lambda);
+  m->freq_hz = w / (2.0 * kPi);
+  m->damping_ratio = mag > 0 ? -s / mag : 0.0;
+  m->logdec = w > 0 ? -2.0 * kPi * s / w : std::numeric_limits<double>::infinity();
+}
+
+Whirl ClassifyWhirl(const Eigen::VectorXcd& v, int nodes) {
+  // Forward component of node orbit |X + iY|, backward |X - iY| (see header).
+  std::vector<double> fwd(nodes), bwd(nodes);
+  double max_size = 0.0;
+  for (int n = 0; n < nodes; ++n) {
+    cd X = v(kDofPerNode * n + kDofX), Y = v(kDofPerNode * n + kDofY);
+    fwd[n] = std::abs(X + cd(0, 1) * Y);
+    bwd[n] = std::abs(X - cd(0, 1) * Y);
+    max_size = std::max(max_size, fwd[n] + bwd[n]);
+  }
+  if (max_size == 0.0) return Whirl::kMixed;
+  int n_fwd = 0, n_bwd = 0, n_flat = 0;
+  for (int n = 0; n < nodes; ++n) {
+    const double size = fwd[n] + bwd[n];
+    if (size < 1e-3 * max_size) continue;  // node at rest in this mode
+    const double d = (fwd[n] - bwd[n]) / size;
+    if (d > 1e-4) {
+      ++n_fwd;
+    } else if (d < -1e-4) {
+      ++n_bwd;
+    } else {
+      ++n_flat;
+    }
+  }
+  if (n_fwd > 0 && n_bwd == 0 && n_flat == 0) return Whirl::kForward;
+  if (n_bwd > 0 && n_fwd == 0 && n_flat == 0) return Whirl::kBackward;
+  return Whirl::kMixed;
+}
+
+double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  cd dot = 0;
+  double na = 0, nb = 0;
+  for (long i = 0; i < a.size(); ++i) {
+    const int d = static_cast<int>(i % kDofPerNode);
+    if (d != kDofX && d != kDofY) continue;
+    dot += std::conj(a(i)) * b(i);
+    na += std::norm(a(i));
+    nb += std::norm(b(i));
+  }
+  if (na == 0 || nb == 0) return 0.0;
+  return std::norm(dot) / (na * nb);
+}
+
+namespace {
+
+double OneNorm(const SparseMatrixD& a) {
+  double best = 0.0;
+  for (int k = 0; k < a.outerSize(); ++k) {
+    double s = 0.0;
+    for (SparseMatrixD::InnerIterator it(a, k); it; ++it) s += std::abs(it.value());
+    best = std::max(best, s);
+  }
+  return best;
+}
+
+SparseMatrixC Quadratic(const SparseMatrixD& M, const SparseMatrixD& D, const SparseMatrixD& K,
+                        cd lambda) {
+  SparseMatrixC q = M.cast<cd>() * (lambda * lambda) + D.cast<cd>() * lambda + K.cast<cd>();
+  q.makeCompressed();
+  return q;
+}
+
+// Normalises a shape so its largest translational entry is 1 (real).
+void NormaliseShape(Eigen::VectorXcd* v) {
+  long best = 0;
+  double best_abs = -1.0;
+  for (long i = 0; i < v->size(); ++i) {
+    const int d = static_cast<int>(i % kDofPerNode);
+    if (d != kDofX && d != kDofY) continue;
+    if (std::abs((*v)(i)) > best_abs) {
+      best_abs = std::abs((*v)(i));
+      best = i;
+    }
+  }
+  if (best_abs > 0) *v /= (*v)(best);
+}
+
+}  // namespace
+
+// Nonlinear inverse iteration on the full quadratic problem.
+struct ModalSolver::Refiner {
+  const SparseMatrixD& M;
+  SparseMatrixD D;
+  const SparseMatrixD& K;
+  double nM, nD, nK;
+
+  double BackwardError(cd lambda, const Eigen::VectorXcd& v) const {
+    Eigen::VectorXcd r = M.cast<cd>() * (lambda * lambda * v) + D.cast<cd>() * (lambda * v) +
+                         K.cast<cd>() * v;
+    const double denom = (std::norm(lambda) * nM + std::abs(lambda) * nD + nK) * v.lpNorm<1>();
+    return denom > 0 ? r.lpNorm<1>() / denom : 0.0;
+  }
+
+  // Returns false (and leaves inputs) when the iteration does not converge
+  // or wanders off to another eigenvalue.
+  bool Refine(cd* lambda, Eigen::VectorXcd* v, int max_it, double* berr) const {
+    cd lam = *lambda;
+    Eigen::VectorXcd x = *v;
+    Eigen::VectorXcd w = x.conjugate() / x.squaredNorm();  // normalisation w^T x = 1
+    double best = BackwardError(lam, x);
+    cd best_lam = lam;
+    Eigen::VectorXcd best_x = x;
+    Eigen::UmfPackLU<SparseMatrixC> lu;
+    for (int it = 0; it < max_it && best > 1e-15; ++it) {
+      SparseMatrixC q = Quadratic(M, D, K, lam);
+      lu.compute(q);
+      if (lu.info() != Eigen::Success) break;
+      Eigen::VectorXcd dq = M.cast<cd>() * (2.0 * lam * x) + D.cast<cd>() * x;
+      Eigen::VectorXcd u = lu.solve(dq);
+      cd wu = w.transpose() * u;
+      if (!std::isfinite(std::abs(wu)) || std::abs(wu) == 0.0) break;
+      lam = lam - 1.0 / wu;
+      x = u / wu;
+      double e = BackwardError(lam, x);
+      if (e < best) {
+        best = e;
+        best_lam = lam;
+        best_x = x;
+      }
+    }
+    // Accept only a refinement that stayed near its start.
+    const double jump = std::abs(best_lam - *lambda);
+    if (jump > 1e-3 * std::max(1.0, std::abs(*lambda))) return false;
+    *lambda = best_lam;
+    *v = best_x;
+    *berr = best;
+    return true;
+  }
+};
+
+ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options)
+    : model_(model), options_(options) {
+  Build(model.K(), model.C());
+}
+
+ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options,
+                         const SparseMatrixD& K_full, const SparseMatrixD& C_full)
+    : model_(model), options_(options) {
+  Build(K_full, C_full);
+}
+
+ModalSolver::~ModalSolver() = default;
+
+void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full) {
+  Mf_ = model_.Restrict(model_.M());
+  Kf_ = model_.Restrict(K_full);
+  Cf_ = model_.Restrict(C_full);
+  Gf_ = model_.Restrict(model_.G());
+  norm_M_ = OneNorm(Mf_);
+  norm_K_ = OneNorm(Kf_);
+  norm_C_ = OneNorm(Cf_);
+  norm_G_ = OneNorm(Gf_);
+  const long nf = Mf_.rows();
+  AMB_CHECK(nf > 0, "model has no free DOFs");
+
+  // Inverse pencil M phi = mu (K + sigma M) phi; raise sigma until K + sigma M
+  // is positive definite (K may be indefinite with negative stiffnesses).
+  const Eigen::MatrixXd Md = Eigen::MatrixXd(Mf_);
+  const Eigen::MatrixXd Kd = Eigen::MatrixXd(Kf_);
+  shift_ = options_.shift > 0 ? options_.shift : std::pow(2.0 * kPi * 10.0, 2);
+  SymmetricEigenResult eig;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    Eigen::MatrixXd Ks = Kd + shift_ * Md;
+    eig = SymmetricGeneralizedEigen(Md, Ks);
+    if (eig.info == 0) break;
+    shift_ *= 4.0;
+  }
+  if (eig.info != 0) {
+    ok_ = false;
+    message_ = fmt::format("modal basis failed (LAPACK dsygvd info {}): is M positive definite?",
+                           eig.info);
+    return;
+  }
+  // mu ascending -> omega^2 descending; reverse to ascending frequency.
+  omega2_.resize(nf);
+  phi_.resize(nf, nf);
+  for (long k = 0; k < nf; ++k) {
+    const long src = nf - 1 - k;
+    const double mu = eig.values(src);
+    omega2_(k) = 1.0 / mu - shift_;
+    // V^T (K + sigma M) V = I  ->  phi^T M phi = mu.
+    phi_.col(k) = eig.vectors.col(src) / std::sqrt(mu);
+  }
+
+  // Retained modes.
+  const double band_w = options_.max_frequency_hz > 0 ? 2.0 * kPi * options_.max_frequency_hz
+                                                      : std::numeric_limits<double>::infinity();
+  int in_band = 0;
+  for (long k = 0; k < nf; ++k)
+    if (omega2_(k) <= band_w * band_w) ++in_band;
+  if (options_.modes > 0) {
+    n_ = static_cast<int>(std::min<long>(options_.modes, nf));
+  } else if (std::isinf(band_w)) {
+    n_ = static_cast<int>(std::min<long>(nf, 400));
+  } else {
+    int wide = 0;
+    for (long k = 0; k < nf; ++k)
+      if (omega2_(k) <= 9.0 * band_w * band_w) ++wide;
+    n_ = static_cast<int>(std::min<long>({nf, 400L, std::max<long>(wide, in_band + 10)}));
+  }
+  if (options_.check_modes > 0) {
+    n_check_ = std::min(options_.check_modes, n_);
+  } else {
+    n_check_ = std::max(std::min(n_, in_band + 2), (2 * n_ + 2) / 3);
+  }
+  const Eigen::MatrixXd P = phi_.leftCols(n_);
+  Cr_ = P.transpose() * (Cf_ * P);
+  Gr_ = P.transpose() * (Gf_ * P);
+}
+
+Eigen::VectorXcd ModalSolver::ReducedEigenvalues(double omega, int m) const {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  for (int k = 0; k < m; ++k) {
+    const double s = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
+    A(k, m + k) = s;
+    A(m + k, k) = -omega2_(k) / s;
+  }
+  A.bottomRightCorner(m, m) = -(Cr_.topLeftCorner(m, m) + omega * Gr_.topLeftCorner(m, m));
+  return GeneralEigen(A, false).values;
+}
+
+ModalResult ModalSolver::Solve(double omega) const {
+  ModalResult res;
+  res.speed = omega;
+  res.retained_modes = n_;
+  res.check_modes = n_check_;
+  if (!ok_) {
+    res.ok = false;
+    res.message = message_;
+    return res;
+  }
+  const int m = n_;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  Eigen::VectorXd S(m);
+  for (int k = 0; k < m; ++k) {
+    S(k) = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
+    A(k, m + k) = S(k);
+    A(m + k, k) = -omega2_(k) / S(k);
+  }
+  A.bottomRightCorner(m, m) = -(Cr_ + omega * Gr_);
+  GeneralEigenResult eig = GeneralEigen(A, true);
+  if (eig.info != 0) {
+    res.ok = false;
+    res.message = fmt::format("reduced eigenproblem failed (LAPACK dgeevx info {})", eig.info);
+    return res;
+  }
+  const double band_w = options_.max_frequency_hz > 0 ? 2.0 * kPi * options_.max_frequency_hz
+                                                      : std::numeric_limits<double>::infinity();
+  // Coarser level for the convergence check.
+  Eigen::VectorXcd coarse;
+  if (n_check_ < n_) coarse = ReducedEigenvalues(omega, n_check_);
+
+  Refiner refiner{Mf_, Cf_ + omega * Gf_, Kf_, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
+                  norm_K_};
+  const Eigen::MatrixXd P = phi_.leftCols(m);
+  for (int j = 0; j < 2 * m; ++j) {
+    cd lam = eig.values(j);
+    if (lam.imag() < 0.0) continue;
+    if (std::abs(lam.imag()) > band_w) continue;
+    if (lam.imag() == 0.0 && std::abs(lam) > band_w) continue;
+    Mode mode;
+    mode.lambda = lam;
+    Eigen::VectorXcd y = eig.vectors.col(j).head(m).cwiseQuotient(S.cast<cd>());
+    Eigen::VectorXcd v = P.cast<cd>() * y;
+    mode.backward_error = refiner.BackwardError(lam, v);
+    if (options_.refine) {
+      double berr = mode.backward_error;
+      mode.refined = refiner.Refine(&mode.lambda, &v, options_.max_refine_iterations, &berr);
+      if (mode.refined) mode.backward_error = berr;
+    }
+    if (coarse.size() > 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (long i = 0; i < coarse.size(); ++i) best = std::min(best, std::abs(coarse(i) - lam));
+      mode.convergence_change = best / std::max(std::abs(lam), 1e-300);
+    }
+    mode.shape = model_.Expand(v);
+    res.modes.push_back(std::move(mode));
+  }
+  std::sort(res.modes.begin(), res.modes.end(), [](const Mode& a, const Mode& b) {
+    if (a.lambda.imag() != b.lambda.imag()) return a.lambda.imag() < b.lambda.imag();
+    return a.lambda.real() < b.lambda.real();
+  });
+
+  // Split (near-)double eigenvalues into forward and backward members: in the
+  // 2-D eigenspace, extremise the whirl form W(v) = sum_n -4 Im(conj(X_n) Y_n)
+  // relative to sum_n |X_n|^2 + |Y_n|^2.
+  const int nodes = model_.nodes();
+  for (size_t i = 0; i + 1 < res.modes.size(); ++i) {
+    Mode& a = res.modes[i];
+    Mode& b = res.modes[i + 1];
+    if (std::abs(a.lambda - b.lambda) > 1e-9 * std::max(std::abs(a.lambda), 1e-300)) continue;
+    if (a.lambda.imag() <= 0) continue;
+    Eigen::Matrix2cd W = Eigen::Matrix2cd::Zero(), B = Eigen::Matrix2cd::Zero();
+    const Eigen::VectorXcd* vs[2] = {&a.shape, &b.shape};
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) {
+        cd w = 0, nb = 0;
+        for (int n = 0; n < nodes; ++n) {
+          cd xr = (*vs[r])(kDofPerNode * n), yr = (*vs[r])(kDofPerNode * n + 1);
+          cd xc = (*vs[c])(kDofPerNode * n), yc = (*vs[c])(kDofPerNode * n + 1);
+          w += cd(0, 2) * (std::conj(xr) * yc - std::conj(yr) * xc);
+          nb += std::conj(xr) * xc + std::conj(yr) * yc;
+        }
+        W(r, c) = w;
+        B(r, c) = nb;
+      }
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2cd> ge(W, B);
+    if (ge.info() != Eigen::Success) continue;
+    // Column 0: most backward, column 1: most forward.
+    Eigen::VectorXcd back = ge.eigenvectors()(0, 0) * a.shape + ge.eigenvectors()(1, 0) * b.shape;
+    Eigen::VectorXcd fwd = ge.eigenvectors()(0, 1) * a.shape + ge.eigenvectors()(1, 1) * b.shape;
+    a.shape = back;
+    b.shape = fwd;
+    a.backward_error = refiner.BackwardError(a.lambda, model_.RestrictVector(a.shape));
+    b.backward_error = refiner.BackwardError(b.lambda, model_.RestrictVector(b.shape));
+    ++i;
+  }
+
+  for (Mode& mode : res.modes) {
+    NormaliseShape(&mode.shape);
+    FillModalQuantities(&mode);
+    mode.whirl = ClassifyWhirl(mode.shape, nodes);
+    res.max_backward_error = std::max(res.max_backward_error, mode.backward_error);
+    if (std::isfinite(mode.convergence_change))
+      res.max_convergence_change = std::max(res.max_convergence_change, mode.convergence_change);
+  }
+  return res;
+}
+
+}  // namespace ambsynth

@@ -1,0 +1,101 @@
+// ambsynth command line. The only place that catches exceptions.
+//
+// Exit codes: 0 success, 1 a requested check failed, 2 bad input, 3 internal error.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "ambsynth/core/errors.h"
+#include "ambsynth/report/run_output.h"
+#include "ambsynth/rotor/rotor_model.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+
+namespace {
+
+using namespace ambsynth;
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int Validate(const std::string& file, const std::vector<std::string>& sets) {
+  Study st = LoadStudy(file, sets);
+  RotorModel model(st.model);
+  std::cout << "ok: study '" << st.name << "': " << model.nodes() << " nodes, " << model.dof()
+            << " DOF, " << st.model.bodies.size() << " bodies\n";
+  for (const auto& w : model.warnings()) spdlog::warn("{}", w);
+  return 0;
+}
+
+int Run(const std::string& file, const std::vector<std::string>& sets, std::string out) {
+  Study st = LoadStudy(file, sets);
+  std::string hash_input = ReadFile(file);
+  for (const auto& s : sets) hash_input += "\n--set " + s;
+  RunOutputInfo info;
+  info.study_file = file;
+  info.overrides = sets;
+  info.config_hash = HashText(hash_input);
+  info.run_id = MakeRunId(info.config_hash);
+  if (out.empty()) out = (std::filesystem::path("results") / st.name / info.run_id).string();
+  spdlog::info("study '{}': running {}", st.name, file);
+  RunResults res = RunAnalyses(st);
+  for (const auto& w : res.warnings) spdlog::warn("{}", w);
+  WriteRunDirectory(out, st, res, info);
+  spdlog::info("{} nodes, {} DOF; {} retained modes; max backward error {:.2e}; {:.2f} s",
+               res.model->nodes(), res.model->dof(), res.retained_modes, res.max_backward_error,
+               res.seconds);
+  std::cout << out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto logger = spdlog::stderr_color_mt("ambsynth");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%^%l%$: %v");
+
+  CLI::App app{"ambsynth: design of flexible rotors on active magnetic bearings"};
+  app.require_subcommand(1);
+  std::string file, out;
+  std::vector<std::string> sets;
+
+  auto* validate = app.add_subcommand("validate", "Check a study without running it");
+  validate->add_option("study", file, "Study YAML file")->required();
+  validate->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+
+  auto* run = app.add_subcommand("run", "Run a study");
+  run->add_option("study", file, "Study YAML file")->required();
+  run->add_option("--out", out, "Output directory (default results/<study>/<run_id>)");
+  run->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*validate) return Validate(file, sets);
+    if (*run) return Run(file, sets, out);
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const InternalError& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  }
+  return 3;
+}

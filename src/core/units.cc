@@ -1,0 +1,284 @@
+#include "ambsynth/core/units.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+
+namespace ambsynth {
+
+Dimension Dimension::operator*(const Dimension& o) const {
+  Dimension d;
+  for (size_t i = 0; i < exp.size(); ++i) d.exp[i] = exp[i] + o.exp[i];
+  return d;
+}
+Dimension Dimension::operator/(const Dimension& o) const {
+  Dimension d;
+  for (size_t i = 0; i < exp.size(); ++i) d.exp[i] = exp[i] - o.exp[i];
+  return d;
+}
+Dimension Dimension::Pow(int p) const {
+  Dimension d;
+  for (size_t i = 0; i < exp.size(); ++i) d.exp[i] = exp[i] * p;
+  return d;
+}
+std::string Dimension::ToString() const {
+  static const char* kNames[] = {"m", "kg", "s", "A", "K"};
+  std::string out;
+  for (size_t i = 0; i < exp.size(); ++i) {
+    if (exp[i] == 0) continue;
+    if (!out.empty()) out += ' ';
+    out += kNames[i];
+    if (exp[i] != 1) out += fmt::format("^{}", exp[i]);
+  }
+  return out.empty() ? "1" : out;
+}
+
+namespace {
+Dimension Make(int m, int kg, int s, int a = 0, int k = 0) {
+  Dimension d;
+  d.exp = {m, kg, s, a, k};
+  return d;
+}
+}  // namespace
+
+namespace dim {
+Dimension None() { return Make(0, 0, 0); }
+Dimension Length() { return Make(1, 0, 0); }
+Dimension Mass() { return Make(0, 1, 0); }
+Dimension Time() { return Make(0, 0, 1); }
+Dimension Current() { return Make(0, 0, 0, 1); }
+Dimension Frequency() { return Make(0, 0, -1); }
+Dimension Area() { return Make(2, 0, 0); }
+Dimension Density() { return Make(-3, 1, 0); }
+Dimension Pressure() { return Make(-1, 1, -2); }
+Dimension Stiffness() { return Make(0, 1, -2); }
+Dimension Damping() { return Make(0, 1, -1); }
+Dimension RotStiffness() { return Make(2, 1, -2); }
+Dimension RotDamping() { return Make(2, 1, -1); }
+Dimension Inertia() { return Make(2, 1, 0); }
+Dimension Force() { return Make(1, 1, -2); }
+Dimension MassLength() { return Make(1, 1, 0); }
+Dimension Voltage() { return Make(2, 1, -3, -1); }
+Dimension Resistance() { return Make(2, 1, -3, -2); }
+Dimension Inductance() { return Make(2, 1, -2, -2); }
+Dimension FluxDensity() { return Make(0, 1, -2, -1); }
+}  // namespace dim
+
+namespace {
+
+struct UnitDef {
+  double factor;
+  Dimension dim;
+  bool prefixable;
+};
+
+const std::map<std::string, UnitDef>& UnitTable() {
+  static const std::map<std::string, UnitDef> table = [] {
+    const double kTwoPi = 2.0 * kPi;
+    const double kInch = 0.0254;
+    const double kLbf = 4.4482216152605;
+    const double kLbm = 0.45359237;
+    std::map<std::string, UnitDef> t;
+    // SI base and derived units (prefixable).
+    t["m"] = {1.0, dim::Length(), true};
+    t["g"] = {1e-3, dim::Mass(), true};
+    t["s"] = {1.0, dim::Time(), true};
+    t["A"] = {1.0, dim::Current(), true};
+    t["K"] = {1.0, Make(0, 0, 0, 0, 1), false};
+    t["N"] = {1.0, dim::Force(), true};
+    t["Pa"] = {1.0, dim::Pressure(), true};
+    t["J"] = {1.0, Make(2, 1, -2), true};
+    t["W"] = {1.0, Make(2, 1, -3), true};
+    t["V"] = {1.0, dim::Voltage(), true};
+    t["ohm"] = {1.0, dim::Resistance(), true};
+    t["Ohm"] = {1.0, dim::Resistance(), true};
+    t["H"] = {1.0, dim::Inductance(), true};
+    t["T"] = {1.0, dim::FluxDensity(), true};
+    t["Wb"] = {1.0, Make(2, 1, -2, -1), true};
+    t["Hz"] = {kTwoPi, dim::Frequency(), true};
+    // Angles (dimensionless) and rotation.
+    t["rad"] = {1.0, dim::None(), true};
+    t["deg"] = {kPi / 180.0, dim::None(), false};
+    t["rev"] = {kTwoPi, dim::None(), false};
+    t["cycle"] = {kTwoPi, dim::None(), false};
+    t["rpm"] = {kTwoPi / 60.0, dim::Frequency(), false};
+    t["cpm"] = {kTwoPi / 60.0, dim::Frequency(), false};
+    // Time.
+    t["min"] = {60.0, dim::Time(), false};
+    t["h"] = {3600.0, dim::Time(), false};
+    // Imperial.
+    t["in"] = {kInch, dim::Length(), false};
+    t["mil"] = {kInch * 1e-3, dim::Length(), false};
+    t["ft"] = {12 * kInch, dim::Length(), false};
+    t["lbf"] = {kLbf, dim::Force(), false};
+    t["lb"] = {kLbm, dim::Mass(), false};
+    t["lbm"] = {kLbm, dim::Mass(), false};
+    t["psi"] = {kLbf / (kInch * kInch), dim::Pressure(), false};
+    t["ksi"] = {1e3 * kLbf / (kInch * kInch), dim::Pressure(), false};
+    // Convenience.
+    t["%"] = {0.01, dim::None(), false};
+    t["1"] = {1.0, dim::None(), false};
+    t["t"] = {1000.0, dim::Mass(), false};  // metric tonne
+    return t;
+  }();
+  return table;
+}
+
+const std::map<std::string, double>& Prefixes() {
+  static const std::map<std::string, double> p = {
+      {"G", 1e9}, {"M", 1e6}, {"k", 1e3}, {"c", 1e-2}, {"m", 1e-3},
+      {"u", 1e-6}, {"\xC2\xB5", 1e-6}, {"\xCE\xBC", 1e-6}, {"n", 1e-9}};
+  return p;
+}
+
+bool LookupUnit(const std::string& name, UnitDef* out) {
+  const auto& table = UnitTable();
+  auto it = table.find(name);
+  if (it != table.end()) {
+    *out = it->second;
+    return true;
+  }
+  for (const auto& [prefix, factor] : Prefixes()) {
+    if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0) {
+      auto base = table.find(name.substr(prefix.size()));
+      if (base != table.end() && base->second.prefixable) {
+        *out = base->second;
+        out->factor *= factor;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::string Trim(std::string_view s) {
+  size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+// Parses a unit expression into factor and dimension.
+void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
+  *factor = 1.0;
+  *dimension = dim::None();
+  size_t i = 0;
+  bool divide = false;
+  bool expect_term = true;
+  while (i < unit.size()) {
+    char c = unit[i];
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+      continue;
+    }
+    if (c == '*' || c == '.' || c == '/') {
+      if (expect_term) throw std::invalid_argument(fmt::format("malformed unit '{}'", unit));
+      divide = (c == '/');
+      expect_term = true;
+      ++i;
+      continue;
+    }
+    // A term: name up to an operator, '^', or whitespace.
+    size_t start = i;
+    while (i < unit.size() && unit[i] != '*' && unit[i] != '/' && unit[i] != '^' &&
+           !std::isspace(static_cast<unsigned char>(unit[i])) &&
+           !(unit[i] == '.' && i > start)) {
+      ++i;
+    }
+    std::string name = unit.substr(start, i - start);
+    int power = 1;
+    if (i < unit.size() && unit[i] == '^') {
+      ++i;
+      size_t pstart = i;
+      if (i < unit.size() && (unit[i] == '-' || unit[i] == '+')) ++i;
+      while (i < unit.size() && std::isdigit(static_cast<unsigned char>(unit[i]))) ++i;
+      std::string ptxt = unit.substr(pstart, i - pstart);
+      if (ptxt.empty() || ptxt == "-" || ptxt == "+")
+        throw std::invalid_argument(fmt::format("malformed exponent in unit '{}'", unit));
+      power = std::stoi(ptxt);
+    }
+    if (!expect_term) {
+      // Juxtaposition ("N m") multiplies.
+      divide = false;
+    }
+    UnitDef def;
+    if (!LookupUnit(name, &def)) throw std::invalid_argument(fmt::format("unknown unit '{}'", name));
+    if (divide) power = -power;
+    *factor *= std::pow(def.factor, power);
+    *dimension = *dimension * def.dim.Pow(power);
+    expect_term = false;
+    divide = false;
+  }
+  if (expect_term && !unit.empty()) throw std::invalid_argument(fmt::format("malformed unit '{}'", unit));
+}
+
+}  // namespace
+
+Quantity ParseQuantity(std::string_view text) {
+  std::string s = Trim(text);
+  if (s.empty()) throw std::invalid_argument("empty value where a number was expected");
+  const char* begin = s.c_str();
+  char* end = nullptr;
+  double number = std::strtod(begin, &end);
+  if (end == begin) throw std::invalid_argument(fmt::format("malformed number '{}'", s));
+  if (!std::isfinite(number)) throw std::invalid_argument(fmt::format("non-finite number '{}'", s));
+  std::string unit = Trim(std::string_view(end));
+  Quantity q;
+  double factor = 1.0;
+  if (!unit.empty()) ParseUnit(unit, &factor, &q.dimension);
+  q.value = number * factor;
+  return q;
+}
+
+double ParseQuantityAs(std::string_view text, const Dimension& expected) {
+  std::string s = Trim(text);
+  const char* begin = s.c_str();
+  char* end = nullptr;
+  std::strtod(begin, &end);
+  bool bare = (end != begin) && Trim(std::string_view(end)).empty();
+  Quantity q = ParseQuantity(s);
+  if (bare) return q.value;
+  if (q.dimension != expected) {
+    throw std::invalid_argument(fmt::format("expected {}, got a value in [{}]",
+                                            DimensionName(expected), q.dimension.ToString()));
+  }
+  return q.value;
+}
+
+std::string DimensionName(const Dimension& d) {
+  struct Named {
+    Dimension d;
+    const char* name;
+  };
+  static const Named kNamed[] = {
+      {dim::None(), "a dimensionless number"},
+      {dim::Length(), "a length (m)"},
+      {dim::Mass(), "a mass (kg)"},
+      {dim::Time(), "a time (s)"},
+      {dim::Current(), "a current (A)"},
+      {dim::Frequency(), "a frequency or speed (rad/s, Hz, rpm)"},
+      {dim::Area(), "an area (m^2)"},
+      {dim::Density(), "a density (kg/m^3)"},
+      {dim::Pressure(), "a modulus or pressure (Pa)"},
+      {dim::Stiffness(), "a stiffness (N/m)"},
+      {dim::Damping(), "a damping coefficient (N s/m)"},
+      {dim::RotStiffness(), "a rotational stiffness (N m/rad)"},
+      {dim::RotDamping(), "a rotational damping (N m s/rad)"},
+      {dim::Inertia(), "a moment of inertia (kg m^2)"},
+      {dim::Force(), "a force (N)"},
+      {dim::MassLength(), "an imbalance (kg m)"},
+      {dim::Voltage(), "a voltage (V)"},
+      {dim::Resistance(), "a resistance (ohm)"},
+      {dim::Inductance(), "an inductance (H)"},
+      {dim::FluxDensity(), "a flux density (T)"},
+  };
+  for (const auto& n : kNamed)
+    if (n.d == d) return n.name;
+  return fmt::format("a quantity in [{}]", d.ToString());
+}
+
+}  // namespace ambsynth

@@ -1,0 +1,108 @@
+#include "ambsynth/report/run_output.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "ambsynth/core/units.h"
+#include "ambsynth/report/tables.h"
+
+namespace ambsynth {
+
+namespace fs = std::filesystem;
+
+std::string HashText(const std::string& text) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+std::string MakeRunId(const std::string& config_hash) {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%dT%H%M%SZ", &tm);
+  return fmt::format("{}-{}", buf, config_hash.substr(0, 8));
+}
+
+void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& res,
+                       const RunOutputInfo& info) {
+  const fs::path target = fs::path(dir);
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::create_directories(parent);
+  const fs::path stage =
+      parent / fmt::format(".{}.partial-{}", target.filename().string(), static_cast<long>(getpid()));
+  fs::remove_all(stage);
+  fs::create_directories(stage);
+  try {
+    const RotorModel& model = *res.model;
+    if (!res.modal.empty()) {
+      WriteModesCsv((stage / "modes.csv").string(), res.modal);
+      if (study.modal.shapes) WriteModeShapesCsv((stage / "mode_shapes.csv").string(), res.modal, model);
+    }
+    if (!res.campbell.points.empty()) WriteCampbellCsv((stage / "campbell.csv").string(), res.campbell, "open");
+    if (study.critical_speeds.enabled)
+      WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
+    if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs);
+
+    nlohmann::json j;
+    j["study"] = study.name;
+    j["description"] = study.description;
+    j["run_id"] = info.run_id;
+    j["study_file"] = info.study_file;
+    j["config_hash"] = info.config_hash;
+    j["overrides"] = info.overrides;
+    j["ambsynth_version"] = "0.1.0";
+    nlohmann::json bodies = nlohmann::json::array();
+    for (size_t b = 0; b < model.spec().bodies.size(); ++b) {
+      const BodySpec& body = model.spec().bodies[b];
+      int first = 0;
+      for (size_t k = 0; k < b; ++k) first += model.spec().bodies[k].NodeCount();
+      bodies.push_back({{"name", body.name},
+                        {"spinning", body.spinning},
+                        {"first_node", first + 1},
+                        {"last_node", first + body.NodeCount()},
+                        {"mass_kg", model.BodyMass(static_cast<int>(b))}});
+    }
+    j["model"] = {{"name", model.spec().name},
+                  {"nodes", model.nodes()},
+                  {"dof", model.dof()},
+                  {"free_dof", model.free_dofs().size()},
+                  {"states", 2 * model.dof()},
+                  {"bodies", bodies}};
+    j["analyses"] = res.analyses;
+    j["numerics"] = {{"retained_modes", res.retained_modes},
+                     {"check_modes", res.check_modes},
+                     {"max_convergence_change", res.max_convergence_change},
+                     {"max_backward_error", res.max_backward_error},
+                     {"refined", study.numerics.refine}};
+    if (!res.critical_speeds.empty()) {
+      nlohmann::json cs = nlohmann::json::array();
+      for (const auto& c : res.critical_speeds)
+        cs.push_back({{"harmonic", c.harmonic}, {"mode", c.mode},
+                      {"speed_rpm", RadPerSecToRpm(c.speed)}, {"whirl", ToString(c.whirl)}});
+      j["critical_speeds"] = cs;
+    }
+    j["warnings"] = res.warnings;
+    j["elapsed_s"] = res.seconds;
+    std::ofstream((stage / "summary.json").string()) << j.dump(2) << '\n';
+
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(stage, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    throw;
+  }
+}
+
+}  // namespace ambsynth

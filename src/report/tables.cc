@@ -1,0 +1,99 @@
+#include "ambsynth/report/tables.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "ambsynth/core/units.h"
+
+namespace ambsynth {
+
+namespace {
+
+class Csv {
+ public:
+  explicit Csv(const std::string& path) : f_(std::fopen(path.c_str(), "w")), path_(path) {
+    if (!f_) throw std::runtime_error(fmt::format("cannot write {}", path));
+  }
+  ~Csv() {
+    if (f_) std::fclose(f_);
+  }
+  Csv(const Csv&) = delete;
+  Csv& operator=(const Csv&) = delete;
+  void Line(const std::string& s) {
+    std::fputs(s.c_str(), f_);
+    std::fputc('\n', f_);
+  }
+
+ private:
+  std::FILE* f_;
+  std::string path_;
+};
+
+std::string G(double v) { return fmt::format("{:.10g}", v); }
+
+std::string ModeColumns(double speed, int mode, const Mode& m) {
+  return fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(speed)), mode, G(m.freq_hz),
+                     G(m.damping_ratio), G(m.logdec), G(m.lambda.real()), G(m.lambda.imag()),
+                     ToString(m.whirl));
+}
+
+}  // namespace
+
+void WriteModesCsv(const std::string& path, const std::vector<ModalResult>& results) {
+  Csv csv(path);
+  csv.Line("speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,"
+           "backward_error,convergence_change");
+  for (const auto& r : results)
+    for (size_t k = 0; k < r.modes.size(); ++k)
+      csv.Line(fmt::format("{},{:.3e},{:.3e}", ModeColumns(r.speed, static_cast<int>(k) + 1, r.modes[k]),
+                           r.modes[k].backward_error, r.modes[k].convergence_change));
+}
+
+void WriteModeShapesCsv(const std::string& path, const std::vector<ModalResult>& results,
+                        const RotorModel& model) {
+  Csv csv(path);
+  csv.Line("speed_rpm,mode,node,body,z_m,x_re,x_im,y_re,y_im,a_re,a_im,b_re,b_im");
+  for (const auto& r : results)
+    for (size_t k = 0; k < r.modes.size(); ++k) {
+      const Eigen::VectorXcd& v = r.modes[k].shape;
+      for (int n = 0; n < model.nodes(); ++n) {
+        const NodeInfo& ni = model.node_info()[n];
+        std::string line = fmt::format("{},{},{},{},{}", G(RadPerSecToRpm(r.speed)), k + 1, n + 1,
+                                       model.spec().bodies[ni.body].name, G(ni.z));
+        for (int d = 0; d < kDofPerNode; ++d) {
+          const auto c = v(kDofPerNode * n + d);
+          line += fmt::format(",{},{}", G(c.real()), G(c.imag()));
+        }
+        csv.Line(line);
+      }
+    }
+}
+
+void WriteCampbellCsv(const std::string& path, const CampbellResult& c, const std::string& loop) {
+  Csv csv(path);
+  csv.Line("speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,loop");
+  for (size_t s = 0; s < c.points.size(); ++s)
+    for (size_t k = 0; k < c.points[s].modes.size(); ++k)
+      csv.Line(fmt::format("{},{}", ModeColumns(c.points[s].speed, c.ids[s][k] + 1, c.points[s].modes[k]),
+                           loop));
+}
+
+void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs) {
+  Csv csv(path);
+  csv.Line("harmonic,mode,speed_rpm,freq_hz,whirl");
+  for (const auto& c : cs)
+    csv.Line(fmt::format("{},{},{},{},{}", c.harmonic, c.mode, G(RadPerSecToRpm(c.speed)),
+                         G(c.freq_hz), ToString(c.whirl)));
+}
+
+void WriteUcsCsv(const std::string& path, const std::vector<UcsPoint>& ucs) {
+  Csv csv(path);
+  csv.Line("stiffness_N_per_m,order,speed_rpm,freq_hz,whirl");
+  for (const auto& p : ucs)
+    csv.Line(fmt::format("{},{},{},{},{}", G(p.stiffness), p.order, G(RadPerSecToRpm(p.speed)),
+                         G(RadPerSecToHz(p.speed)), ToString(p.whirl)));
+}
+
+}  // namespace ambsynth

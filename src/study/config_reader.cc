@@ -1,0 +1,157 @@
+#include "ambsynth/study/config_reader.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace ambsynth {
+
+MapReader::MapReader(const ConfigNode& node, std::string what)
+    : node_(node), what_(std::move(what)) {
+  if (!node_.IsMap()) {
+    throw InputError(node_.mark(), fmt::format("{} must be a mapping of keys to values", what_),
+                     "", node_.Describe());
+  }
+}
+
+bool MapReader::Has(const std::string& key) const {
+  const ConfigNode* n = node_.Find(key);
+  return n && !n->IsNull();
+}
+
+const ConfigNode* MapReader::Node(const std::string& key) {
+  known_.insert(key);
+  const ConfigNode* n = node_.Find(key);
+  return (n && !n->IsNull()) ? n : nullptr;
+}
+
+const ConfigNode& MapReader::RequiredNode(const std::string& key) {
+  const ConfigNode* n = Node(key);
+  if (!n) throw InputError(node_.mark(), fmt::format("{}: missing required key", what_), key);
+  return *n;
+}
+
+void MapReader::Fail(const std::string& key, const std::string& message) const {
+  const ConfigNode* n = node_.Find(key);
+  if (n) throw InputError(n->mark(), fmt::format("{}: {}", what_, message), key, n->Describe());
+  throw InputError(node_.mark(), fmt::format("{}: {}", what_, message), key);
+}
+
+const ConfigNode& MapReader::ScalarNode(const std::string& key) {
+  const ConfigNode& n = RequiredNode(key);
+  if (!n.IsScalar()) Fail(key, "expected a single value");
+  return n;
+}
+
+double ScalarQuantity(const ConfigNode& n, const std::string& key, const Dimension& d) {
+  if (!n.IsScalar()) throw InputError(n.mark(), "expected a single value", key, n.Describe());
+  try {
+    return ParseQuantityAs(n.scalar(), d);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(n.mark(), e.what(), key, n.scalar());
+  }
+}
+
+int ScalarInt(const ConfigNode& n, const std::string& key) {
+  if (!n.IsScalar()) throw InputError(n.mark(), "expected an integer", key, n.Describe());
+  const std::string& s = n.scalar();
+  char* end = nullptr;
+  long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0') throw InputError(n.mark(), "expected an integer", key, s);
+  return static_cast<int>(v);
+}
+
+std::string ScalarString(const ConfigNode& n, const std::string& key) {
+  if (!n.IsScalar()) throw InputError(n.mark(), "expected a text value", key, n.Describe());
+  return n.scalar();
+}
+
+const ConfigNode& RequireSeq(const ConfigNode& n, const std::string& key) {
+  if (!n.IsSeq()) throw InputError(n.mark(), "expected a list", key, n.Describe());
+  return n;
+}
+
+const ConfigNode& RequireMap(const ConfigNode& n, const std::string& key) {
+  if (!n.IsMap()) throw InputError(n.mark(), "expected a mapping", key, n.Describe());
+  return n;
+}
+
+double MapReader::Quantity(const std::string& key, const Dimension& d) {
+  return ScalarQuantity(ScalarNode(key), key, d);
+}
+
+double MapReader::Quantity(const std::string& key, const Dimension& d, double fallback) {
+  return Node(key) ? Quantity(key, d) : fallback;
+}
+
+std::optional<double> MapReader::OptionalQuantity(const std::string& key, const Dimension& d) {
+  if (!Node(key)) return std::nullopt;
+  return Quantity(key, d);
+}
+
+double MapReader::Positive(const std::string& key, const Dimension& d) {
+  double v = Quantity(key, d);
+  if (!(v > 0.0)) Fail(key, "must be positive");
+  return v;
+}
+
+double MapReader::Positive(const std::string& key, const Dimension& d, double fallback) {
+  return Node(key) ? Positive(key, d) : fallback;
+}
+
+double MapReader::NonNegative(const std::string& key, const Dimension& d, double fallback) {
+  if (!Node(key)) return fallback;
+  double v = Quantity(key, d);
+  if (v < 0.0) Fail(key, "must not be negative");
+  return v;
+}
+
+int MapReader::Int(const std::string& key) { return ScalarInt(ScalarNode(key), key); }
+int MapReader::Int(const std::string& key, int fallback) {
+  return Node(key) ? Int(key) : fallback;
+}
+
+bool MapReader::Bool(const std::string& key, bool fallback) {
+  if (!Node(key)) return fallback;
+  const std::string s = ScalarNode(key).scalar();
+  if (s == "true" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "no" || s == "off") return false;
+  Fail(key, "expected true or false");
+}
+
+std::string MapReader::String(const std::string& key) {
+  return ScalarString(ScalarNode(key), key);
+}
+std::string MapReader::String(const std::string& key, const std::string& fallback) {
+  return Node(key) ? String(key) : fallback;
+}
+
+std::string MapReader::Choice(const std::string& key, const std::vector<std::string>& choices,
+                              const std::string& fallback) {
+  if (!Node(key)) return fallback;
+  std::string v = String(key);
+  for (const auto& c : choices)
+    if (c == v) return v;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  std::string hint = ClosestMatch(v, choices);
+  Fail(key, fmt::format("must be one of {}{}", list,
+                        hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)));
+}
+
+void MapReader::Finish() const {
+  std::vector<std::string> known(known_.begin(), known_.end());
+  for (const auto& [key, value] : node_.entries()) {
+    if (known_.count(key)) continue;
+    const SourceMark* km = node_.KeyMark(key);
+    std::string hint = ClosestMatch(key, known);
+    throw InputError(km ? *km : value.mark(),
+                     fmt::format("{}: unknown key{}", what_,
+                                 hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
+                     key, value.Describe());
+  }
+}
+
+}  // namespace ambsynth

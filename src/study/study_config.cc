@@ -1,0 +1,434 @@
+#include "ambsynth/study/study_config.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "ambsynth/rotor/matrix_import.h"
+#include "ambsynth/study/config_reader.h"
+
+namespace ambsynth {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Dir(const SourceMark& m) {
+  std::string d = fs::path(m.file).parent_path().string();
+  return d.empty() ? "." : d;
+}
+
+// Grid: list of values or {from, to, points, scale}.
+std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
+                              const std::string& what) {
+  std::vector<double> out;
+  if (n.IsSeq()) {
+    for (const auto& item : n.items()) out.push_back(ScalarQuantity(item, key, d));
+  } else if (n.IsScalar()) {
+    out.push_back(ScalarQuantity(n, key, d));
+  } else {
+    MapReader r(n, what + "." + key);
+    const double from = r.Quantity("from", d);
+    const double to = r.Quantity("to", d);
+    const int points = r.Int("points");
+    const std::string scale = r.Choice("scale", {"linear", "log"}, "linear");
+    r.Finish();
+    if (points < 1) r.Fail("points", "must be at least 1");
+    if (points > 100000) r.Fail("points", "is unreasonably large (more than 100000)");
+    if (to < from) r.Fail("to", "must not be below 'from'");
+    if (scale == "log" && from <= 0) r.Fail("from", "must be positive on a log scale");
+    for (int i = 0; i < points; ++i) {
+      const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
+      out.push_back(scale == "log" ? from * std::pow(to / from, t) : from + t * (to - from));
+    }
+  }
+  if (out.empty()) throw InputError(n.mark(), fmt::format("{}: empty list", what), key);
+  for (size_t i = 1; i < out.size(); ++i)
+    if (out[i] < out[i - 1])
+      throw InputError(n.mark(), fmt::format("{}: values must be ascending", what), key,
+                       n.Describe());
+  return out;
+}
+
+class ModelParser {
+ public:
+  RotorModelSpec Parse(const ConfigNode& node) {
+    MapReader r(node, "model");
+    spec_.name = r.String("name", "model");
+    ParseMaterials(r.Node("materials"));
+    const ConfigNode& bodies = RequireSeq(r.RequiredNode("bodies"), "bodies");
+    if (bodies.items().empty()) throw InputError(bodies.mark(), "model: no bodies", "bodies");
+    std::set<std::string> names;
+    for (const auto& b : bodies.items()) ParseBody(b, &names);
+    total_nodes_ = spec_.NodeCount();
+    if (const ConfigNode* n = r.Node("disks"))
+      for (const auto& d : RequireSeq(*n, "disks").items()) ParseDisk(d);
+    if (const ConfigNode* n = r.Node("point_masses"))
+      for (const auto& d : RequireSeq(*n, "point_masses").items()) ParsePointMass(d);
+    if (const ConfigNode* n = r.Node("springs")) {
+      std::set<std::string> snames;
+      for (const auto& s : RequireSeq(*n, "springs").items()) ParseSpring(s, &snames);
+    }
+    if (const ConfigNode* n = r.Node("constraints"))
+      for (const auto& c : RequireSeq(*n, "constraints").items()) ParseConstraint(c);
+    r.Finish();
+    return spec_;
+  }
+
+ private:
+  void ParseMaterials(const ConfigNode* n) {
+    if (!n) return;
+    for (const auto& m : RequireSeq(*n, "materials").items()) {
+      MapReader r(m, "material");
+      MaterialSpec mat;
+      mat.name = r.String("name");
+      for (const auto& other : spec_.materials)
+        if (other.name == mat.name) r.Fail("name", "duplicate material name");
+      mat.E = r.Positive("E", dim::Pressure());
+      mat.density = r.Positive("density", dim::Density());
+      const bool has_g = r.Has("G"), has_nu = r.Has("nu");
+      if (has_g && has_nu) r.Fail("G", "give either G or nu, not both");
+      if (has_g) {
+        mat.G = r.Positive("G", dim::Pressure());
+      } else {
+        const double nu = r.Quantity("nu", dim::None(), 0.3);
+        if (!(nu > -1.0 && nu < 0.5)) r.Fail("nu", "Poisson's ratio must lie in (-1, 0.5)");
+        mat.G = mat.E / (2.0 * (1.0 + nu));
+      }
+      r.Finish();
+      spec_.materials.push_back(mat);
+    }
+  }
+
+  int MaterialIndex(MapReader& r, const std::string& key) {
+    const std::string name = r.String(key);
+    std::vector<std::string> names;
+    for (size_t i = 0; i < spec_.materials.size(); ++i) {
+      if (spec_.materials[i].name == name) return static_cast<int>(i);
+      names.push_back(spec_.materials[i].name);
+    }
+    std::string hint = ClosestMatch(name, names);
+    r.Fail(key, fmt::format("unknown material{}",
+                            hint.empty() ? " (define it under model.materials)"
+                                         : fmt::format("; did you mean '{}'?", hint)));
+  }
+
+  void ParseBody(const ConfigNode& b, std::set<std::string>* names) {
+    MapReader r(b, "body");
+    BodySpec body;
+    body.name = r.String("name");
+    if (!names->insert(body.name).second) r.Fail("name", "duplicate body name");
+    const std::string what = fmt::format("body '{}'", body.name);
+    body.spinning = r.Bool("spinning", false);
+    body.mass_model =
+        r.Choice("mass", {"consistent", "lumped"}, "consistent") == "lumped" ? MassModel::kLumped
+                                                                             : MassModel::kConsistent;
+    body.z0 = r.Quantity("z0", dim::Length(), 0.0);
+    const ConfigNode* sections = r.Node("sections");
+    const ConfigNode* imp = r.Node("import");
+    if (sections && imp) r.Fail("import", "a body has either sections or import, not both");
+    if (!sections && !imp)
+      throw InputError(b.mark(), fmt::format("{}: needs 'sections' or 'import'", what), "sections");
+    if (sections) {
+      for (const auto& s : RequireSeq(*sections, "sections").items()) {
+        MapReader sr(s, what + " section");
+        SectionSpec sec;
+        sec.length = sr.Positive("length", dim::Length());
+        sec.outer_diameter = sr.Positive("outer_diameter", dim::Length());
+        sec.inner_diameter = sr.NonNegative("inner_diameter", dim::Length(), 0.0);
+        if (sec.inner_diameter >= sec.outer_diameter)
+          sr.Fail("inner_diameter", "must be smaller than outer_diameter");
+        sec.material = MaterialIndex(sr, "material");
+        sec.elements = sr.Int("elements", 1);
+        if (sec.elements < 1) sr.Fail("elements", "must be at least 1");
+        if (sec.elements > 100000) sr.Fail("elements", "is unreasonably large");
+        sec.shear_coefficient = sr.Quantity("shear_coefficient", dim::None(), 0.0);
+        if (sec.shear_coefficient < 0) sr.Fail("shear_coefficient", "must not be negative");
+        sec.added_mass_per_length =
+            sr.NonNegative("added_mass_per_length", dim::Mass() / dim::Length(), 0.0);
+        sr.Finish();
+        body.sections.push_back(sec);
+      }
+      if (body.sections.empty())
+        throw InputError(sections->mark(), fmt::format("{}: no sections", what), "sections");
+    } else {
+      MapReader ir(*imp, what + " import");
+      ImportedMatrices im;
+      const std::string dir = Dir(imp->mark());
+      auto read = [&](const std::string& key, bool required) -> SparseMatrixD {
+        if (!required && !ir.Has(key)) {
+          ir.Node(key);
+          return SparseMatrixD();
+        }
+        std::string p = ir.String(key);
+        if (fs::path(p).is_relative()) p = (fs::path(dir) / p).lexically_normal().string();
+        try {
+          return ReadMatrixMarket(p);
+        } catch (const std::invalid_argument& e) {
+          ir.Fail(key, e.what());
+        }
+      };
+      im.M = read("M", true);
+      im.K = read("K", true);
+      im.C = read("C", false);
+      im.G = read("G", false);
+      std::string mp = ir.String("dof_map");
+      if (fs::path(mp).is_relative()) mp = (fs::path(dir) / mp).lexically_normal().string();
+      try {
+        im.dof_map = ReadDofMap(mp, &im.nodes);
+      } catch (const std::invalid_argument& e) {
+        ir.Fail("dof_map", e.what());
+      }
+      if (const ConfigNode* zn = ir.Node("z"))
+        for (const auto& z : RequireSeq(*zn, "z").items())
+          im.z.push_back(ScalarQuantity(z, "z", dim::Length()));
+      ir.Finish();
+      const long n = static_cast<long>(im.dof_map.size());
+      auto check = [&](const SparseMatrixD& m, const char* key) {
+        if (m.size() == 0) return;
+        if (m.rows() != n || m.cols() != n)
+          ir.Fail(key, fmt::format("matrix is {}x{} but the DOF map has {} rows", m.rows(),
+                                   m.cols(), n));
+      };
+      check(im.M, "M");
+      check(im.K, "K");
+      check(im.C, "C");
+      check(im.G, "G");
+      body.imported = std::move(im);
+    }
+    r.Finish();
+    spec_.bodies.push_back(std::move(body));
+  }
+
+  int NodeRef(const ConfigNode& n, const std::string& key) {
+    const int v = ScalarInt(n, key);
+    if (v < 1 || v > total_nodes_)
+      throw InputError(n.mark(),
+                       fmt::format("node number out of range (the model has nodes 1-{})",
+                                   total_nodes_),
+                       key, n.scalar());
+    return v - 1;
+  }
+  int NodeRef(MapReader& r, const std::string& key) { return NodeRef(r.RequiredNode(key), key); }
+
+  void ParseDisk(const ConfigNode& d) {
+    MapReader r(d, "disk");
+    DiskSpec disk;
+    disk.node = NodeRef(r, "node");
+    if (r.Has("material")) {
+      const int mat = MaterialIndex(r, "material");
+      const double od = r.Positive("outer_diameter", dim::Length());
+      const double id = r.NonNegative("inner_diameter", dim::Length(), 0.0);
+      if (id >= od) r.Fail("inner_diameter", "must be smaller than outer_diameter");
+      const double w = r.Positive("width", dim::Length());
+      const double rho = spec_.materials[mat].density;
+      disk.mass = rho * 3.14159265358979323846 / 4.0 * (od * od - id * id) * w;
+      disk.Ip = disk.mass * (od * od + id * id) / 8.0;
+      disk.Id = disk.Ip / 2.0 + disk.mass * w * w / 12.0;
+    } else {
+      disk.mass = r.NonNegative("mass", dim::Mass(), 0.0);
+      disk.Id = r.NonNegative("Id", dim::Inertia(), 0.0);
+      disk.Ip = r.NonNegative("Ip", dim::Inertia(), 0.0);
+      if (disk.mass == 0 && disk.Id == 0 && disk.Ip == 0)
+        throw InputError(d.mark(), "disk: give mass/Id/Ip or a material and geometry", "mass");
+    }
+    r.Finish();
+    spec_.disks.push_back(disk);
+  }
+
+  void ParsePointMass(const ConfigNode& d) {
+    MapReader r(d, "point mass");
+    DiskSpec disk;
+    disk.node = NodeRef(r, "node");
+    disk.mass = r.Positive("mass", dim::Mass());
+    r.Finish();
+    spec_.disks.push_back(disk);
+  }
+
+  void ParseSpring(const ConfigNode& s, std::set<std::string>* names) {
+    MapReader r(s, "spring");
+    SpringSpec sp;
+    sp.name = r.String("name", fmt::format("spring{}", spec_.springs.size() + 1));
+    if (!names->insert(sp.name).second) r.Fail("name", "duplicate spring name");
+    sp.node_i = NodeRef(r, "node");
+    if (const ConfigNode* to = r.Node("to")) {
+      if (to->IsScalar() && to->scalar() == "ground") {
+        sp.node_j = -1;
+      } else {
+        sp.node_j = NodeRef(*to, "to");
+        if (sp.node_j == sp.node_i) r.Fail("to", "a spring cannot connect a node to itself");
+      }
+    }
+    auto matrix = [&](const char* iso, const char* pre, const Dimension& d) {
+      Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
+      const std::string p(pre);
+      const bool any_comp = r.Has(p + "xx") || r.Has(p + "yy") || r.Has(p + "xy") || r.Has(p + "yx");
+      if (r.Has(iso) && any_comp) r.Fail(iso, fmt::format("give '{}' or its components, not both", iso));
+      const double v = r.Quantity(iso, d, 0.0);
+      m(0, 0) = r.Quantity(p + "xx", d, v);
+      m(1, 1) = r.Quantity(p + "yy", d, v);
+      m(0, 1) = r.Quantity(p + "xy", d, 0.0);
+      m(1, 0) = r.Quantity(p + "yx", d, 0.0);
+      return m;
+    };
+    sp.k = matrix("k", "k", dim::Stiffness());
+    sp.c = matrix("c", "c", dim::Damping());
+    sp.k_tilt = r.Quantity("k_tilt", dim::RotStiffness(), 0.0);
+    sp.c_tilt = r.Quantity("c_tilt", dim::RotDamping(), 0.0);
+    r.Finish();
+    spec_.springs.push_back(sp);
+  }
+
+  void ParseConstraint(const ConfigNode& c) {
+    MapReader r(c, "constraint");
+    ConstraintSpec cs;
+    cs.node = NodeRef(r, "node");
+    const bool has_type = r.Has("type"), has_dofs = r.Has("dofs");
+    if (has_type == has_dofs) {
+      throw InputError(c.mark(), "constraint: give exactly one of 'type' or 'dofs'", "type");
+    }
+    if (has_type) {
+      const std::string t = r.Choice("type", {"pinned", "fixed"}, "pinned");
+      cs.fixed = {true, true, t == "fixed", t == "fixed"};
+    } else {
+      for (const auto& d : RequireSeq(r.RequiredNode("dofs"), "dofs").items()) {
+        const std::string s = ScalarString(d, "dofs");
+        const std::vector<std::string> names = {"x", "y", "a", "b"};
+        auto it = std::find(names.begin(), names.end(), s);
+        if (it == names.end())
+          throw InputError(d.mark(), "constraint: unknown dof (expected x, y, a or b)", "dofs", s);
+        cs.fixed[it - names.begin()] = true;
+      }
+    }
+    r.Finish();
+    spec_.constraints.push_back(cs);
+  }
+
+  RotorModelSpec spec_;
+  int total_nodes_ = 0;
+};
+
+}  // namespace
+
+RotorModelSpec ParseRotorModel(const ConfigNode& node) { return ModelParser().Parse(node); }
+
+Study ParseStudy(const ConfigNode& root, const std::string& file) {
+  Study st;
+  st.file = file;
+  MapReader r(root, "study file");
+  {
+    MapReader s(r.RequiredNode("study"), "study");
+    st.name = s.String("name");
+    if (st.name.empty() || st.name.find_first_of("/\\ ") != std::string::npos)
+      s.Fail("name", "must be a non-empty name without spaces or slashes");
+    st.description = s.String("description", "");
+    s.Finish();
+  }
+  st.model = ParseRotorModel(r.RequiredNode("model"));
+  if (const ConfigNode* n = r.Node("numerics")) {
+    MapReader nr(*n, "numerics");
+    st.numerics.modes = nr.Int("modes", 0);
+    if (st.numerics.modes < 0) nr.Fail("modes", "must not be negative");
+    st.numerics.check_modes = nr.Int("check_modes", 0);
+    if (st.numerics.check_modes < 0) nr.Fail("check_modes", "must not be negative");
+    if (st.numerics.modes > 0 && st.numerics.check_modes > st.numerics.modes)
+      nr.Fail("check_modes", "must not exceed 'modes'");
+    const double shift = nr.Quantity("modal_shift", dim::Frequency(), 0.0);
+    st.numerics.modal_shift = shift * shift;
+    st.numerics.refine = nr.Bool("refine", true);
+    st.model.short_element_ratio = nr.Positive("short_element_ratio", dim::None(), 0.25);
+    nr.Finish();
+  }
+  const ConfigNode& an = r.RequiredNode("analyses");
+  MapReader ar(an, "analyses");
+  if (const ConfigNode* n = ar.Node("modal")) {
+    MapReader m(*n, "analyses.modal");
+    st.modal.enabled = true;
+    if (m.Has("speed") && m.Has("speeds")) m.Fail("speeds", "give 'speed' or 'speeds', not both");
+    if (const ConfigNode* sp = m.Node("speed")) {
+      st.modal.speeds = {ScalarQuantity(*sp, "speed", dim::Frequency())};
+    } else if (const ConfigNode* sp2 = m.Node("speeds")) {
+      st.modal.speeds = ParseGrid(*sp2, "speeds", dim::Frequency(), "analyses.modal");
+    } else {
+      st.modal.speeds = {0.0};
+    }
+    for (double w : st.modal.speeds)
+      if (w < 0) m.Fail(m.Has("speed") ? "speed" : "speeds", "speeds must not be negative");
+    st.modal.max_frequency_hz = m.Positive("max_frequency", dim::Frequency(), 0.0) / (2 * kPi);
+    st.modal.shapes = m.Bool("shapes", true);
+    m.Finish();
+  }
+  if (const ConfigNode* n = ar.Node("campbell")) {
+    MapReader c(*n, "analyses.campbell");
+    st.campbell.enabled = true;
+    st.campbell.speeds = ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(),
+                                   "analyses.campbell");
+    if (st.campbell.speeds.front() < 0) c.Fail("speeds", "speeds must not be negative");
+    st.campbell.max_frequency_hz = c.Positive("max_frequency", dim::Frequency()) / (2 * kPi);
+    st.campbell.mac_threshold = c.Quantity("mac_threshold", dim::None(), 0.5);
+    if (!(st.campbell.mac_threshold > 0 && st.campbell.mac_threshold < 1))
+      c.Fail("mac_threshold", "must lie in (0, 1)");
+    c.Finish();
+  }
+  if (const ConfigNode* n = ar.Node("critical_speeds")) {
+    MapReader c(*n, "analyses.critical_speeds");
+    st.critical_speeds.enabled = true;
+    if (const ConfigNode* h = c.Node("harmonics")) {
+      for (const auto& item : RequireSeq(*h, "harmonics").items()) {
+        const int v = ScalarInt(item, "harmonics");
+        if (v < 1) throw InputError(item.mark(), "harmonics must be positive integers", "harmonics", item.scalar());
+        st.critical_speeds.harmonics.push_back(v);
+      }
+    } else {
+      st.critical_speeds.harmonics = {1};
+    }
+    c.Finish();
+    if (!st.campbell.enabled)
+      throw InputError(n->mark(), "analyses.critical_speeds needs analyses.campbell (its speed range)",
+                       "critical_speeds");
+  }
+  if (const ConfigNode* n = ar.Node("ucs_map")) {
+    MapReader u(*n, "analyses.ucs_map");
+    st.ucs.enabled = true;
+    const ConfigNode& springs = RequireSeq(u.RequiredNode("springs"), "springs");
+    std::vector<std::string> names;
+    for (const auto& s : st.model.springs) names.push_back(s.name);
+    for (const auto& item : springs.items()) {
+      const std::string s = ScalarString(item, "springs");
+      if (std::find(names.begin(), names.end(), s) == names.end()) {
+        std::string hint = ClosestMatch(s, names);
+        throw InputError(item.mark(),
+                         fmt::format("analyses.ucs_map: no spring of that name{}",
+                                     hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
+                         "springs", s);
+      }
+      st.ucs.options.springs.push_back(s);
+    }
+    if (st.ucs.options.springs.empty())
+      throw InputError(springs.mark(), "analyses.ucs_map: list at least one spring", "springs");
+    st.ucs.options.stiffness =
+        ParseGrid(u.RequiredNode("stiffness"), "stiffness", dim::Stiffness(), "analyses.ucs_map");
+    if (st.ucs.options.stiffness.front() <= 0) u.Fail("stiffness", "stiffness values must be positive");
+    st.ucs.options.critical_speeds = u.Int("critical_speeds", 4);
+    if (st.ucs.options.critical_speeds < 1) u.Fail("critical_speeds", "must be at least 1");
+    u.Finish();
+  }
+  ar.Finish();
+  if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled)
+    throw InputError(an.mark(), "analyses: nothing to run (give modal, campbell or ucs_map)", "analyses");
+  r.Finish();
+  return st;
+}
+
+Study LoadStudy(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigNode root = LoadConfigFile(path);
+  for (const auto& o : overrides) ApplyOverride(&root, o);
+  return ParseStudy(root, path);
+}
+
+}  // namespace ambsynth

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(ambsynth_testutil STATIC testutil/testutil.cc)
+target_include_directories(ambsynth_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ambsynth_testutil PUBLIC ambsynth::core GTest::gtest)
+target_compile_definitions(ambsynth_testutil PUBLIC
+  AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AMBSYNTH_CLI="$<TARGET_FILE:ambsynth>")
+
+# One executable per layer.
+foreach(layer core rotor analysis study)
+  file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
+  if(layer_tests)
+    add_executable(${layer}_tests ${layer_tests})
+    target_link_libraries(${layer}_tests PRIVATE ambsynth_testutil GTest::gtest_main)
+    target_compile_options(${layer}_tests PRIVATE ${AMBSYNTH_WARNINGS})
+    add_dependencies(${layer}_tests ambsynth)
+    gtest_discover_tests(${layer}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+if(AMBSYNTH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_campbell benchmarks/bench_campbell.cc)
+  target_link_libraries(bench_campbell PRIVATE ambsynth::core benchmark::benchmark)
+  target_compile_definitions(bench_campbell PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,58 @@
+#include "testutil/testutil.h"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ambsynth::testing {
+
+namespace fs = std::filesystem;
+
+std::string SourcePath(const std::string& rel) { return std::string(AMBSYNTH_SOURCE_DIR) + "/" + rel; }
+
+TempDir::TempDir() {
+  std::string tmpl = (fs::temp_directory_path() / "ambsynth-test-XXXXXX").string();
+  char* p = mkdtemp(tmpl.data());
+  path_ = p ? p : tmpl;
+}
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+std::string TempDir::Write(const std::string& name, const std::string& text) const {
+  std::string p = File(name);
+  fs::create_directories(fs::path(p).parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+CliResult RunCli(const std::string& args) {
+  TempDir t;
+  const std::string out = t.File("out.txt"), err = t.File("err.txt");
+  const std::string cmd = std::string(AMBSYNTH_CLI) + " " + args + " >" + out + " 2>" + err;
+  int status = std::system(cmd.c_str());
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream so, se;
+  so << std::ifstream(out).rdbuf();
+  se << std::ifstream(err).rdbuf();
+  r.out = so.str();
+  r.err = se.str();
+  return r;
+}
+
+::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                        double tol) {
+  if (a.rows() != b.rows() || a.cols() != b.cols())
+    return ::testing::AssertionFailure() << "size " << a.rows() << "x" << a.cols() << " vs "
+                                         << b.rows() << "x" << b.cols();
+  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
+  const double diff = (a - b).cwiseAbs().maxCoeff();
+  if (diff <= tol * scale) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "max difference " << diff << " > " << tol * scale;
+}
+
+}  // namespace ambsynth::testing

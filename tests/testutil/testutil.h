@@ -1,0 +1,43 @@
+// Shared test helpers: matrix comparison, temporary directories, CLI runs.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <string>
+
+namespace ambsynth::testing {
+
+/// Path under the source tree.
+std::string SourcePath(const std::string& rel);
+
+/// A fresh temporary directory, removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+  /// Writes `text` to `name` inside the directory and returns the full path.
+  std::string Write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::string path_;
+};
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+/// Runs the ambsynth executable with `args` (shell-quoted by the caller).
+CliResult RunCli(const std::string& args);
+
+/// ||a - b||_max <= tol * max(1, ||b||_max).
+::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                        double tol);
+
+}  // namespace ambsynth::testing
