@@ -155,9 +155,11 @@ struct ModalSolver::Refiner {
         best_x = x;
       }
     }
-    // Accept only a refinement that stayed near its start.
+    // Accept only a refinement that stayed with its start: same shape (MAC on
+    // all DOFs) and a nearby eigenvalue. Otherwise it found another mode.
     const double jump = std::abs(best_lam - *lambda);
-    if (jump > 1e-3 * std::max(1.0, std::abs(*lambda))) return false;
+    const double mac = std::norm(v->dot(best_x)) / (v->squaredNorm() * best_x.squaredNorm());
+    if (mac < 0.8 || jump > 0.05 * std::max(1.0, std::abs(*lambda))) return false;
     *lambda = best_lam;
     *v = best_x;
     *berr = best;
@@ -192,8 +194,13 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
 
   // Inverse pencil M phi = mu (K + sigma M) phi; raise sigma until K + sigma M
   // is positive definite (K may be indefinite with negative stiffnesses).
+  // The basis is that of the symmetric part of K; a non-symmetric remainder
+  // (cross-coupled bearing stiffness) is projected like C and G.
   const Eigen::MatrixXd Md = Eigen::MatrixXd(Mf_);
-  const Eigen::MatrixXd Kd = Eigen::MatrixXd(Kf_);
+  const SparseMatrixD Kt = SparseMatrixD(Kf_.transpose());
+  const SparseMatrixD Ksym = 0.5 * (Kf_ + Kt);
+  const SparseMatrixD Kskew = 0.5 * (Kf_ - Kt);
+  const Eigen::MatrixXd Kd = Eigen::MatrixXd(Ksym);
   shift_ = options_.shift > 0 ? options_.shift : std::pow(2.0 * kPi * 10.0, 2);
   SymmetricEigenResult eig;
   for (int attempt = 0; attempt < 40; ++attempt) {
@@ -211,12 +218,21 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   // mu ascending -> omega^2 descending; reverse to ascending frequency.
   omega2_.resize(nf);
   phi_.resize(nf, nf);
+  const double mu_max = eig.values(nf - 1);
   for (long k = 0; k < nf; ++k) {
     const long src = nf - 1 - k;
     const double mu = eig.values(src);
-    omega2_(k) = 1.0 / mu - shift_;
-    // V^T (K + sigma M) V = I  ->  phi^T M phi = mu.
-    phi_.col(k) = eig.vectors.col(src) / std::sqrt(mu);
+    const Eigen::VectorXd v = eig.vectors.col(src);
+    const double vmv = v.dot(Mf_ * v);
+    phi_.col(k) = v / std::sqrt(vmv);
+    if (mu > 1e-8 * mu_max) {
+      // Accurate for the low modes: relative error ~ eps * mu_max / mu.
+      omega2_(k) = 1.0 / mu - shift_;
+    } else {
+      // Modes far above the shift lose digits in mu; their Rayleigh quotient
+      // is accurate to O(eps) relative there.
+      omega2_(k) = v.dot(Ksym * v) / vmv;
+    }
   }
 
   // Retained modes.
@@ -230,10 +246,15 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   } else if (std::isinf(band_w)) {
     n_ = static_cast<int>(std::min<long>(nf, 400));
   } else {
-    int wide = 0;
-    for (long k = 0; k < nf; ++k)
+    // All modes up to 3x the band, and at least 4 beyond the band if they lie
+    // below 30x the band (modes far above only worsen the scaling).
+    int wide = 0, far = 0;
+    for (long k = 0; k < nf; ++k) {
       if (omega2_(k) <= 9.0 * band_w * band_w) ++wide;
-    n_ = static_cast<int>(std::min<long>({nf, 400L, std::max<long>(wide, in_band + 10)}));
+      if (omega2_(k) <= 900.0 * band_w * band_w) ++far;
+    }
+    n_ = static_cast<int>(std::min<long>({nf, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
+    n_ = std::max(n_, std::min(in_band, static_cast<int>(nf)));
   }
   if (options_.check_modes > 0) {
     n_check_ = std::min(options_.check_modes, n_);
@@ -242,16 +263,19 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   }
   const Eigen::MatrixXd P = phi_.leftCols(n_);
   Cr_ = P.transpose() * (Cf_ * P);
+  Kr_ = P.transpose() * (Kskew * P);
+  for (int k = 0; k < n_; ++k) Kr_(k, k) += omega2_(k);
   Gr_ = P.transpose() * (Gf_ * P);
 }
 
 Eigen::VectorXcd ModalSolver::ReducedEigenvalues(double omega, int m) const {
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  Eigen::VectorXd S(m);
   for (int k = 0; k < m; ++k) {
-    const double s = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
-    A(k, m + k) = s;
-    A(m + k, k) = -omega2_(k) / s;
+    S(k) = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
+    A(k, m + k) = S(k);
   }
+  A.bottomLeftCorner(m, m) = -Kr_.topLeftCorner(m, m) * S.cwiseInverse().asDiagonal();
   A.bottomRightCorner(m, m) = -(Cr_.topLeftCorner(m, m) + omega * Gr_.topLeftCorner(m, m));
   return GeneralEigen(A, false).values;
 }
@@ -272,8 +296,8 @@ ModalResult ModalSolver::Solve(double omega) const {
   for (int k = 0; k < m; ++k) {
     S(k) = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
     A(k, m + k) = S(k);
-    A(m + k, k) = -omega2_(k) / S(k);
   }
+  A.bottomLeftCorner(m, m) = -Kr_ * S.cwiseInverse().asDiagonal();
   A.bottomRightCorner(m, m) = -(Cr_ + omega * Gr_);
   GeneralEigenResult eig = GeneralEigen(A, true);
   if (eig.info != 0) {

@@ -31,7 +31,7 @@ class Csv {
   std::string path_;
 };
 
-std::string G(double v) { return fmt::format("{:.10g}", v); }
+std::string G(double v) { return fmt::format("{:.10g}", v == 0.0 ? 0.0 : v); }
 
 std::string ModeColumns(double speed, int mode, const Mode& m) {
   return fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(speed)), mode, G(m.freq_hz),

@@ -136,7 +136,7 @@ class ModalSolver {
   double norm_M_ = 0, norm_K_ = 0, norm_C_ = 0, norm_G_ = 0;
   Eigen::MatrixXd phi_;     // free x all basis modes
   Eigen::VectorXd omega2_;  // all basis modes
-  Eigen::MatrixXd Cr_, Gr_;  // n x n
+  Eigen::MatrixXd Kr_, Cr_, Gr_;  // n x n (Kr = Lambda + projected skew part of K)
   double shift_ = 0.0;
   int n_ = 0, n_check_ = 0;
   bool ok_ = true;

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ambsynth needs (only those missing) and builds
+# it into build/ (Release). Idempotent: a second run only rebuilds what changed.
+#
+#   bash scripts/setup.sh            # install + configure + build
+#   BUILD_DIR=build-dbg BUILD_TYPE=Debug bash scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD_DIR=${BUILD_DIR:-build}
+BUILD_TYPE=${BUILD_TYPE:-Release}
+
+# Why each package is here: see README "Dependencies".
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev liblapacke-dev libopenblas-dev libsuitesparse-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" >/dev/null
+cmake --build "$BUILD_DIR" -j "$(nproc)"
