@@ -155,21 +155,28 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
   K_ = K_elements_ + SpringStiffness(spec_.springs);
   C_ = C_elements_ + SpringDamping(spec_.springs);
 
-  // Free DOFs.
-  std::vector<bool> fixed(n, false);
-  for (const auto& c : spec_.constraints)
-    for (int d = 0; d < 4; ++d)
+  free_dofs_ = ComputeFreeDofs(spec_);
+}
+
+std::vector<int> ComputeFreeDofs(const RotorModelSpec& spec) {
+  std::vector<bool> fixed(static_cast<size_t>(kDofPerNode * spec.NodeCount()), false);
+  for (const auto& c : spec.constraints)
+    for (int d = 0; d < kDofPerNode; ++d)
       if (c.fixed[d]) fixed[kDofPerNode * c.node + d] = true;
-  for (size_t b = 0; b < spec_.bodies.size(); ++b) {
-    const BodySpec& body = spec_.bodies[b];
-    if (!body.imported) continue;
-    std::vector<bool> mapped(kDofPerNode * body.imported->nodes, false);
-    for (auto [ni, di] : body.imported->dof_map) mapped[kDofPerNode * ni + di] = true;
-    for (size_t k = 0; k < mapped.size(); ++k)
-      if (!mapped[k]) fixed[kDofPerNode * body_first_node_[b] + k] = true;
+  int first = 0;
+  for (const auto& body : spec.bodies) {
+    if (body.imported) {
+      std::vector<bool> mapped(static_cast<size_t>(kDofPerNode * body.imported->nodes), false);
+      for (auto [ni, di] : body.imported->dof_map) mapped[kDofPerNode * ni + di] = true;
+      for (size_t k = 0; k < mapped.size(); ++k)
+        if (!mapped[k]) fixed[kDofPerNode * first + k] = true;
+    }
+    first += body.NodeCount();
   }
-  for (int i = 0; i < n; ++i)
-    if (!fixed[i]) free_dofs_.push_back(i);
+  std::vector<int> free;
+  for (size_t i = 0; i < fixed.size(); ++i)
+    if (!fixed[i]) free.push_back(static_cast<int>(i));
+  return free;
 }
 
 SparseMatrixD RotorModel::SpringStiffness(const std::vector<SpringSpec>& springs) const {

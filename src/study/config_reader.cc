@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 namespace ambsynth {
@@ -29,7 +31,21 @@ const ConfigNode* MapReader::Node(const std::string& key) {
 
 const ConfigNode& MapReader::RequiredNode(const std::string& key) {
   const ConfigNode* n = Node(key);
-  if (!n) throw InputError(node_.mark(), fmt::format("{}: missing required key", what_), key);
+  if (!n) {
+    // A misspelled required key would otherwise only surface as "missing":
+    // point at a not-yet-read key that is a near miss of it.
+    for (const auto& [k, v] : node_.entries()) {
+      if (key.size() < 3 || known_.count(k)) continue;
+      const int d = EditDistance(k, key);
+      if (d > 2 || d > static_cast<int>(key.size()) / 3) continue;
+      const SourceMark* km = node_.KeyMark(k);
+      throw InputError(km ? *km : v.mark(),
+                       fmt::format("{}: unknown key; did you mean the required key '{}'?",
+                                   what_, key),
+                       k, v.Describe());
+    }
+    throw InputError(node_.mark(), fmt::format("{}: missing required key", what_), key);
+  }
   return *n;
 }
 
@@ -58,8 +74,11 @@ int ScalarInt(const ConfigNode& n, const std::string& key) {
   if (!n.IsScalar()) throw InputError(n.mark(), "expected an integer", key, n.Describe());
   const std::string& s = n.scalar();
   char* end = nullptr;
+  errno = 0;
   long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || *end != '\0') throw InputError(n.mark(), "expected an integer", key, s);
+  if (errno == ERANGE || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw InputError(n.mark(), "integer out of range", key, s);
   return static_cast<int>(v);
 }
 

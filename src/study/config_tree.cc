@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -120,7 +121,15 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
       return ConfigNode::Scalar(node.Scalar(), mark);
     case YAML::NodeType::Sequence: {
       ConfigNode seq = ConfigNode::Seq(mark);
-      for (const auto& item : node) seq.Append(Convert(item, file, base_dir, ctx));
+      for (const auto& item : node) {
+        // A null item ("-" alone, "~") keeps its position, so that the error
+        // about it still names file:line:col.
+        if (item.IsNull()) {
+          seq.Append(ConfigNode::Scalar("", MarkOf(item.Mark(), file)));
+        } else {
+          seq.Append(Convert(item, file, base_dir, ctx));
+        }
+      }
       return seq;
     }
     case YAML::NodeType::Map: {
@@ -135,7 +144,8 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
         std::string key = kv.first.Scalar();
         SourceMark key_mark = MarkOf(kv.first.Mark(), file);
         if (!seen.insert(key).second) {
-          throw InputError(key_mark, "duplicate key", key);
+          throw InputError(key_mark, "duplicate key", key,
+                           kv.second.IsScalar() ? kv.second.Scalar() : std::string());
         }
         if (key == "include") {
           include_node = kv.second;
@@ -151,6 +161,13 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
       if (include) {
         fs::path p = fs::path(include->Scalar());
         if (p.is_relative()) p = fs::path(base_dir) / p;
+        std::error_code ec;
+        if (!fs::is_regular_file(p, ec)) {
+          throw InputError(MarkOf(include->Mark(), file),
+                           fmt::format("cannot open included file '{}'",
+                                       p.lexically_normal().string()),
+                           "include", include->Scalar());
+        }
         ConfigNode base = LoadFileImpl(p.lexically_normal().string(),
                                        MarkOf(include->Mark(), file), ctx);
         if (!base.IsMap()) {
@@ -172,7 +189,22 @@ ConfigNode ParseText(const std::string& text, const std::string& file, const std
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(MarkOf(e.mark, file), fmt::format("YAML syntax error: {}", e.msg));
+    // The offending value is the source line the parser stopped at.
+    std::string line_text;
+    if (e.mark.line >= 0) {
+      std::istringstream lines(text);
+      for (int i = 0; i <= e.mark.line; ++i) {
+        if (!std::getline(lines, line_text)) {
+          line_text.clear();
+          break;
+        }
+      }
+      const auto b = line_text.find_first_not_of(" \t\r");
+      const auto t = line_text.find_last_not_of(" \t\r");
+      line_text = b == std::string::npos ? std::string() : line_text.substr(b, t - b + 1);
+    }
+    throw InputError(MarkOf(e.mark, file), fmt::format("YAML syntax error: {}", e.msg), "",
+                     line_text);
   }
   return Convert(root, file, base_dir, ctx);
 }
@@ -267,7 +299,8 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
     } else if (node->IsSeq()) {
       ConfigNode* child = nullptr;
       if (IsIndex(part)) {
-        size_t idx = std::stoul(part);
+        // Longer digit strings cannot index a list (and would overflow stoul).
+        const size_t idx = part.size() <= 9 ? std::stoul(part) : node->items().size();
         if (idx < node->items().size()) child = &node->mutable_items()[idx];
       } else {
         for (auto& item : node->mutable_items()) {
@@ -302,7 +335,9 @@ int EditDistance(const std::string& a, const std::string& b) {
   for (size_t i = 1; i <= a.size(); ++i) {
     cur[0] = static_cast<int>(i);
     for (size_t j = 1; j <= b.size(); ++j) {
-      int sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      const int ca = std::tolower(static_cast<unsigned char>(a[i - 1]));
+      const int cb = std::tolower(static_cast<unsigned char>(b[j - 1]));
+      int sub = prev[j - 1] + (ca == cb ? 0 : 1);
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
     }
     std::swap(prev, cur);

@@ -74,8 +74,14 @@ class ModelParser {
       std::set<std::string> snames;
       for (const auto& s : RequireSeq(*n, "springs").items()) ParseSpring(s, &snames);
     }
-    if (const ConfigNode* n = r.Node("constraints"))
+    if (const ConfigNode* n = r.Node("constraints")) {
       for (const auto& c : RequireSeq(*n, "constraints").items()) ParseConstraint(c);
+      if (ComputeFreeDofs(spec_).empty()) {
+        const SourceMark* km = node.KeyMark("constraints");
+        throw InputError(km ? *km : n->mark(), "model: the constraints leave no free DOF",
+                         "constraints");
+      }
+    }
     r.Finish();
     return spec_;
   }
@@ -320,6 +326,7 @@ RotorModelSpec ParseRotorModel(const ConfigNode& node) { return ModelParser().Pa
 Study ParseStudy(const ConfigNode& root, const std::string& file) {
   Study st;
   st.file = file;
+  if (root.IsNull()) throw InputError(SourceMark{file, 1, 1}, "study file is empty", "", file);
   MapReader r(root, "study file");
   {
     MapReader s(r.RequiredNode("study"), "study");
@@ -388,9 +395,6 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       st.critical_speeds.harmonics = {1};
     }
     c.Finish();
-    if (!st.campbell.enabled)
-      throw InputError(n->mark(), "analyses.critical_speeds needs analyses.campbell (its speed range)",
-                       "critical_speeds");
   }
   if (const ConfigNode* n = ar.Node("ucs_map")) {
     MapReader u(*n, "analyses.ucs_map");
@@ -419,6 +423,12 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     u.Finish();
   }
   ar.Finish();
+  if (st.critical_speeds.enabled && !st.campbell.enabled) {
+    const SourceMark* km = an.KeyMark("critical_speeds");
+    throw InputError(km ? *km : an.mark(),
+                     "analyses.critical_speeds needs analyses.campbell (its speed range)",
+                     "critical_speeds");
+  }
   if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled)
     throw InputError(an.mark(), "analyses: nothing to run (give modal, campbell or ucs_map)", "analyses");
   r.Finish();

@@ -109,6 +109,10 @@ struct RotorModelSpec {
   int NodeCount() const;
 };
 
+/// Free DOFs of a spec (ascending, full-DOF indices): all DOFs except those
+/// fixed by constraints and those an imported body's DOF map leaves out.
+std::vector<int> ComputeFreeDofs(const RotorModelSpec& spec);
+
 struct NodeInfo {
   int body = -1;
   double z = 0.0;               ///< m

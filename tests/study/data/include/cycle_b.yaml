@@ -1,0 +1,2 @@
+nested:
+  include: cycle_a.yaml
