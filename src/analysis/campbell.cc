@@ -154,7 +154,7 @@ std::vector<CriticalSpeed> CriticalSpeeds(const ModalSolver& solver, const Campb
   return out;
 }
 
-std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options) {
+UcsResult UcsMap(const RotorModel& model, const UcsOptions& options) {
   std::vector<SpringSpec> varied, fixed;
   for (const auto& name : options.springs) {
     auto it = std::find_if(model.spec().springs.begin(), model.spec().springs.end(),
@@ -169,7 +169,7 @@ std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options)
   }
   const SparseMatrixD K0 = model.KElements() + model.SpringStiffness(fixed);
   const SparseMatrixD Czero(model.dof(), model.dof());
-  std::vector<UcsPoint> out;
+  UcsResult out;
   for (double k : options.stiffness) {
     std::vector<SpringSpec> vk = varied;
     for (auto& s : vk) {
@@ -181,7 +181,10 @@ std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options)
     mo.modes = options.modes > 0 ? options.modes : 200;
     mo.refine = false;
     ModalSolver solver(model, mo, K, Czero);
-    if (!solver.ok()) continue;
+    if (!solver.ok()) {
+      out.skipped.emplace_back(k, solver.message());
+      continue;
+    }
     const int n = solver.retained_modes();
     const Eigen::VectorXd& w2 = solver.basis_omega2();
     Eigen::VectorXd is(n);
@@ -190,12 +193,20 @@ std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options)
       if (w2(j) <= 0) positive = false;
       is(j) = 1.0 / std::sqrt(std::max(w2(j), 1e-300));
     }
-    if (!positive) continue;  // no critical speeds of an unsupported structure
+    if (!positive) {
+      out.skipped.emplace_back(k, fmt::format("stiffness not positive definite (lowest omega^2 = "
+                                              "{:.4g} (rad/s)^2): statically unstable or unsupported",
+                                              w2(0)));
+      continue;
+    }
     Eigen::MatrixXcd H = Eigen::MatrixXcd::Identity(n, n) -
                          std::complex<double>(0, 1) * solver.reduced_G().cast<std::complex<double>>();
     H = is.cast<std::complex<double>>().asDiagonal() * H * is.cast<std::complex<double>>().asDiagonal();
     HermitianEigenResult he = HermitianEigen(H);
-    if (he.info != 0) continue;
+    if (he.info != 0) {
+      out.skipped.emplace_back(k, fmt::format("LAPACK zheevd info {}", he.info));
+      continue;
+    }
     int order = 0;
     for (long j = he.values.size() - 1; j >= 0 && order < options.critical_speeds; --j) {
       const double mu = he.values(j);
@@ -207,7 +218,7 @@ std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options)
       Eigen::VectorXcd y = is.cast<std::complex<double>>().cwiseProduct(he.vectors.col(j));
       Eigen::VectorXcd v = model.Expand(solver.basis().leftCols(n).cast<std::complex<double>>() * y);
       p.whirl = ClassifyWhirl(v, model.nodes());
-      out.push_back(p);
+      out.points.push_back(p);
     }
   }
   return out;

@@ -246,11 +246,11 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   } else if (std::isinf(band_w)) {
     n_ = static_cast<int>(std::min<long>(nf, 400));
   } else {
-    // All modes up to 3x the band, and at least 4 beyond the band if they lie
+    // All modes up to 5x the band, and at least 4 beyond the band if they lie
     // below 30x the band (modes far above only worsen the scaling).
     int wide = 0, far = 0;
     for (long k = 0; k < nf; ++k) {
-      if (omega2_(k) <= 9.0 * band_w * band_w) ++wide;
+      if (omega2_(k) <= 25.0 * band_w * band_w) ++wide;
       if (omega2_(k) <= 900.0 * band_w * band_w) ++far;
     }
     n_ = static_cast<int>(std::min<long>({nf, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
@@ -349,7 +349,7 @@ ModalResult ModalSolver::Solve(double omega) const {
   for (size_t i = 0; i + 1 < res.modes.size(); ++i) {
     Mode& a = res.modes[i];
     Mode& b = res.modes[i + 1];
-    if (std::abs(a.lambda - b.lambda) > 1e-9 * std::max(std::abs(a.lambda), 1e-300)) continue;
+    if (std::abs(a.lambda - b.lambda) > 1e-6 * std::max(std::abs(a.lambda), 1e-300)) continue;
     if (a.lambda.imag() <= 0) continue;
     Eigen::Matrix2cd W = Eigen::Matrix2cd::Zero(), B = Eigen::Matrix2cd::Zero();
     const Eigen::VectorXcd* vs[2] = {&a.shape, &b.shape};

@@ -50,9 +50,13 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   RunResults res = RunAnalyses(st);
   for (const auto& w : res.warnings) spdlog::warn("{}", w);
   WriteRunDirectory(out, st, res, info);
-  spdlog::info("{} nodes, {} DOF; {} retained modes; max backward error {:.2e}; {:.2f} s",
-               res.model->nodes(), res.model->dof(), res.retained_modes, res.max_backward_error,
-               res.seconds);
+  if (res.retained_modes > 0) {
+    spdlog::info("{} nodes, {} DOF; {} retained modes; max backward error {:.2e}; {:.2f} s",
+                 res.model->nodes(), res.model->dof(), res.retained_modes, res.max_backward_error,
+                 res.seconds);
+  } else {
+    spdlog::info("{} nodes, {} DOF; {:.2f} s", res.model->nodes(), res.model->dof(), res.seconds);
+  }
   std::cout << out << "\n";
   return 0;
 }

@@ -52,7 +52,7 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (!res.campbell.points.empty()) WriteCampbellCsv((stage / "campbell.csv").string(), res.campbell, "open");
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
-    if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs);
+    if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
 
     nlohmann::json j;
     j["study"] = study.name;

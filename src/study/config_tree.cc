@@ -14,6 +14,11 @@ namespace ambsynth {
 
 namespace fs = std::filesystem;
 
+ConfigNode ConfigNode::Null(SourceMark mark) {
+  ConfigNode n;
+  n.mark_ = std::move(mark);
+  return n;
+}
 ConfigNode ConfigNode::Scalar(std::string value, SourceMark mark) {
   ConfigNode n;
   n.kind_ = Kind::kScalar;
@@ -113,10 +118,8 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
   SourceMark mark = MarkOf(node.Mark(), file);
   switch (node.Type()) {
     case YAML::NodeType::Null:
-    case YAML::NodeType::Undefined: {
-      ConfigNode n = ConfigNode::Scalar("", mark);
-      return ConfigNode();
-    }
+    case YAML::NodeType::Undefined:
+      return ConfigNode::Null(mark);
     case YAML::NodeType::Scalar:
       return ConfigNode::Scalar(node.Scalar(), mark);
     case YAML::NodeType::Sequence: {
@@ -282,18 +285,14 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
     if (node->IsMap()) {
       ConfigNode* child = node->FindMutable(part);
       if (!child) {
+        // Missing keys (and missing intermediate mappings) are created; the
+        // strict schema then rejects a misspelt one with a "did you mean".
         if (last) {
           node->Set(part, ConfigNode::Scalar(value, cl), cl);
           return;
         }
-        std::vector<std::string> keys;
-        for (const auto& [k, v] : node->entries()) keys.push_back(k);
-        std::string hint = ClosestMatch(part, keys);
-        throw InputError(cl,
-                         fmt::format("override path does not resolve: no key '{}' under '{}'{}",
-                                     part, walked.empty() ? "<root>" : walked,
-                                     hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
-                         "--set", path);
+        node->Set(part, ConfigNode::Map(cl), cl);
+        child = node->FindMutable(part);
       }
       node = child;
     } else if (node->IsSeq()) {

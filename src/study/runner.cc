@@ -64,6 +64,8 @@ RunResults RunAnalyses(const Study& study) {
   }
   if (study.ucs.enabled) {
     out.ucs = UcsMap(model, study.ucs.options);
+    for (const auto& [k, why] : out.ucs.skipped)
+      out.warnings.push_back(fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
     out.analyses.push_back("ucs_map");
   }
   if (out.max_convergence_change > 1e-2)

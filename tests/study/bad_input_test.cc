@@ -198,8 +198,7 @@ const std::vector<BadCase>& Cases() {
           .Error(3, "got a value in [m^-2 kg]", "added_mass_per_length", "0.5 kg/m^2"),
       // ---- --set overrides -----------------------------------------------------
       Set("SetNonExistentPath", "model.bodys.0.name=x")
-          .Error(0, "no key 'bodys' under 'model'; did you mean 'bodies'?", "--set",
-                 "model.bodys.0.name"),
+          .Error(0, "unknown key; did you mean 'bodies'?", "bodys", "{...}"),
       Set("SetUnknownListElement", "model.springs.brgC.k=1e6")
           .Error(0, "'brgC' is not an index or element name of the list 'model.springs'", "--set",
                  "model.springs.brgC.k"),

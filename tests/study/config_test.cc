@@ -244,18 +244,24 @@ TEST(ConfigOverride, ValueMayContainEquals) {
   EXPECT_EQ(ScalarAt(root, "study.description"), "a=b");
 }
 
-TEST(ConfigOverride, CreatesAMissingLeafButNoIntermediateNode) {
+TEST(ConfigOverride, CreatesMissingKeysAndMappings) {
   ConfigNode root = LoadConfigFile(StudyFile());
   ASSERT_EQ(At(root, "model.bodies.0").Find("mass"), nullptr);
   ApplyOverride(&root, "model.bodies.shaft.mass=lumped");
   EXPECT_EQ(ScalarAt(root, "model.bodies.0.mass"), "lumped");
   EXPECT_EQ(ParseStudy(root, StudyFile()).model.bodies[0].mass_model, MassModel::kLumped);
 
-  const InputError e = ExpectInputError([&] { ApplyOverride(&root, "numerics.modes=12"); });
+  // A missing intermediate mapping is created ...
+  ASSERT_EQ(root.Find("numerics"), nullptr);
+  ApplyOverride(&root, "numerics.modes=12");
+  EXPECT_EQ(ParseStudy(root, StudyFile()).numerics.modes, 12);
+
+  // ... and a misspelt one is rejected by the schema, at the command line.
+  ApplyOverride(&root, "numerix.modes=12");
+  const InputError e = ExpectInputError([&] { ParseStudy(root, StudyFile()); });
   EXPECT_EQ(e.mark().file, "<command line>");
-  EXPECT_EQ(e.key(), "--set");
-  EXPECT_EQ(e.value(), "numerics.modes");
-  EXPECT_NE(e.message().find("no key 'numerics' under '<root>'"), std::string::npos) << e.what();
+  EXPECT_EQ(e.key(), "numerix");
+  EXPECT_NE(e.message().find("did you mean 'numerics'?"), std::string::npos) << e.what();
 }
 
 TEST(ConfigOverride, RejectsAPathThroughAScalar) {
@@ -274,7 +280,6 @@ TEST(ConfigOverride, RejectsBadPaths) {
     const char* message;
   };
   for (const Bad& b : {
-           Bad{"model.bodis.0.name=x", "no key 'bodis' under 'model'; did you mean 'bodies'?"},
            Bad{"model.bodies.1.name=x", "'1' is not an index or element name"},
            Bad{"model.bodies.rotor.name=x", "'rotor' is not an index or element name"},
            Bad{"model.bodies.99999999999999999999.name=x", "is not an index or element name"},

@@ -66,7 +66,14 @@ struct UcsPoint {
   Whirl whirl = Whirl::kMixed;
 };
 
+struct UcsResult {
+  std::vector<UcsPoint> points;
+  /// Grid stiffnesses without critical speeds, with the reason (e.g. the
+  /// suspension is statically unstable: negative stiffness exceeds k).
+  std::vector<std::pair<double, std::string>> skipped;
+};
+
 /// Throws std::invalid_argument if a spring name is unknown.
-std::vector<UcsPoint> UcsMap(const RotorModel& model, const UcsOptions& options);
+UcsResult UcsMap(const RotorModel& model, const UcsOptions& options);
 
 }  // namespace ambsynth

@@ -51,8 +51,8 @@ std::string ToString(Whirl w);
 struct ModalOptions {
   /// Upper end of the band of reported modes (Hz); <= 0: all modes of the basis.
   double max_frequency_hz = 0.0;
-  /// Retained structural modes; 0: all basis modes up to 3x the band (at least
-  /// the in-band count + 10, at most 400).
+  /// Retained structural modes; 0: all basis modes up to 5x the band (at least
+  /// 4 beyond the band when they lie below 30x the band; at most 400).
   int modes = 0;
   /// Modes of the coarser level of the convergence check; 0: about 2/3 of `modes`.
   int check_modes = 0;

@@ -12,9 +12,11 @@
 //  * overrides: ApplyOverride(root, "a.b.2.c", "3 mm") replaces one scalar by
 //    its dotted path. A path segment addresses a mapping key, a sequence
 //    index (0-based), or the sequence element whose `name` equals the
-//    segment (e.g. "model.springs.brgA.k"). Overrides may create a missing
-//    leaf key in an existing mapping but never a new intermediate node; the
-//    sweep engine uses the same call.
+//    segment (e.g. "model.springs.brgA.k"). A missing key is created, with
+//    missing intermediate mappings ("numerics.modes=60" on a study without a
+//    numerics block); the strict schema then rejects a misspelt key with a
+//    "did you mean" hint. A missing list element is never created. The sweep
+//    engine uses the same call.
 //
 // The typed schema lives in study/study_config.h; model headers never see
 // this tree or yaml-cpp.
@@ -34,6 +36,7 @@ class ConfigNode {
   enum class Kind { kNull, kScalar, kMap, kSeq };
 
   ConfigNode() = default;
+  static ConfigNode Null(SourceMark mark);
   static ConfigNode Scalar(std::string value, SourceMark mark);
   static ConfigNode Map(SourceMark mark);
   static ConfigNode Seq(SourceMark mark);

@@ -15,7 +15,7 @@ struct RunResults {
   std::vector<ModalResult> modal;  ///< one per modal speed
   CampbellResult campbell;
   std::vector<CriticalSpeed> critical_speeds;
-  std::vector<UcsPoint> ucs;
+  UcsResult ucs;
   std::vector<std::string> warnings;
   std::vector<std::string> analyses;  ///< names of the analyses run
   int retained_modes = 0;
