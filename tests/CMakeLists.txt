@@ -25,4 +25,6 @@ if(AMBSYNTH_BUILD_BENCHMARKS)
   add_executable(bench_campbell benchmarks/bench_campbell.cc)
   target_link_libraries(bench_campbell PRIVATE ambsynth::core benchmark::benchmark)
   target_compile_definitions(bench_campbell PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Smoke run so the benchmark cannot rot; no time is asserted.
+  add_test(NAME benchmark_smoke.campbell COMMAND bench_campbell --benchmark_filter=Campbell)
 endif()
