@@ -9,7 +9,7 @@
 # undamped critical speed map against the bearing stiffness.
 #
 # Run (from the repository root; about 2.5 s on 2 idle cores, UCS map ~half):
-#   ambsynth run studies/flywheel137_openloop.yaml --out /tmp/fly/out
+#   ambsynth run studies/flywheel137_openloop.yaml --out /tmp/flywheel_out
 #
 # What to expect (see the model file's header for the match against the paper):
 #   - modes.csv at 0 rpm: 3.84 Hz (rotor+stator translating together on the

@@ -21,14 +21,20 @@ bool WhirlCompatible(Whirl a, Whirl b) {
 
 // Pairs modes of `prev` with modes of `cur`; returns for each cur mode the
 // index into prev or -1.
+// Pairs are ranked by MAC, with a small preference for the nearer frequency
+// so that modes of near-equal shape (a forward and a backward member) pair by
+// continuity of frequency.
 std::vector<int> Pair(const std::vector<Mode>& prev, const std::vector<Mode>& cur,
-                      double threshold) {
+                      double threshold, double mac_length) {
   std::vector<std::tuple<double, int, int>> cand;
   for (size_t i = 0; i < prev.size(); ++i)
     for (size_t j = 0; j < cur.size(); ++j) {
       if (!WhirlCompatible(prev[i].whirl, cur[j].whirl)) continue;
-      const double mac = Mac(prev[i].shape, cur[j].shape);
-      if (mac >= threshold) cand.emplace_back(mac, static_cast<int>(i), static_cast<int>(j));
+      const double mac = Mac(prev[i].shape, cur[j].shape, mac_length);
+      if (mac < threshold) continue;
+      const double w1 = std::abs(prev[i].lambda), w2 = std::abs(cur[j].lambda);
+      const double jump = std::abs(w1 - w2) / std::max({w1, w2, 1e-300});
+      cand.emplace_back(mac - 0.1 * std::min(1.0, jump), static_cast<int>(i), static_cast<int>(j));
     }
   std::sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) {
     if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) > std::get<0>(b);
@@ -56,7 +62,8 @@ CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& option
     if (s == 0) {
       for (size_t k = 0; k < modes.size(); ++k) ids[k] = r.mode_count++;
     } else {
-      std::vector<int> match = Pair(r.points[s - 1].modes, modes, options.mac_threshold);
+      std::vector<int> match =
+          Pair(r.points[s - 1].modes, modes, options.mac_threshold, solver.mac_length());
       for (size_t k = 0; k < modes.size(); ++k)
         ids[k] = match[k] >= 0 ? r.ids[s - 1][match[k]] : r.mode_count++;
     }
@@ -68,12 +75,12 @@ CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& option
 namespace {
 
 // The mode of `res` most like `ref` (by MAC with compatible whirl); -1 if none.
-int Follow(const ModalResult& res, const Mode& ref) {
+int Follow(const ModalResult& res, const Mode& ref, double mac_length) {
   int best = -1;
   double best_mac = 0.3;
   for (size_t k = 0; k < res.modes.size(); ++k) {
     if (!WhirlCompatible(ref.whirl, res.modes[k].whirl)) continue;
-    const double mac = Mac(ref.shape, res.modes[k].shape);
+    const double mac = Mac(ref.shape, res.modes[k].shape, mac_length);
     if (mac > best_mac) {
       best_mac = mac;
       best = static_cast<int>(k);
@@ -116,15 +123,18 @@ std::vector<CriticalSpeed> CriticalSpeeds(const ModalSolver& solver, const Campb
           x = (a * gb - b * ga) / (gb - ga);
           if (!(x > std::min(a, b) && x < std::max(a, b))) x = 0.5 * (a + b);
           ModalResult r = solver.Solve(x);
-          int k = Follow(r, ref);
+          int k = Follow(r, ref, solver.mac_length());
           if (k < 0) break;
           found = r.modes[k];
           ref = found;
           gx = found.lambda.imag() - h * x;
-          if (std::abs(gx) <= 1e-9 * h * std::max(x, 1.0) || std::abs(b - a) <= 1e-9 * x) {
+          if (std::abs(gx) <= 1e-9 * h * std::max(x, 1.0)) {
             converged = true;
             break;
           }
+          // A bracket that shrinks without the mode meeting h Omega is a jump
+          // of the tracked mode, not a crossing: not converged.
+          if (std::abs(b - a) <= 1e-9 * x) break;
           if (gx * ga > 0) {
             a = x;
             ga = gx;

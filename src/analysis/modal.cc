@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
@@ -64,15 +65,16 @@ Whirl ClassifyWhirl(const Eigen::VectorXcd& v, int nodes) {
   return Whirl::kMixed;
 }
 
-double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double rotation_length) {
   cd dot = 0;
   double na = 0, nb = 0;
+  const double w2 = rotation_length * rotation_length;
   for (long i = 0; i < a.size(); ++i) {
     const int d = static_cast<int>(i % kDofPerNode);
-    if (d != kDofX && d != kDofY) continue;
-    dot += std::conj(a(i)) * b(i);
-    na += std::norm(a(i));
-    nb += std::norm(b(i));
+    const double w = (d == kDofX || d == kDofY) ? 1.0 : w2;
+    dot += w * std::conj(a(i)) * b(i);
+    na += w * std::norm(a(i));
+    nb += w * std::norm(b(i));
   }
   if (na == 0 || nb == 0) return 0.0;
   return std::norm(dot) / (na * nb);
@@ -181,6 +183,17 @@ ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options,
 ModalSolver::~ModalSolver() = default;
 
 void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full) {
+  {
+    double sum = 0.0;
+    int count = 0;
+    const auto& ni = model_.node_info();
+    for (size_t i = 1; i < ni.size(); ++i)
+      if (ni[i].body == ni[i - 1].body && ni[i].z != ni[i - 1].z) {
+        sum += std::abs(ni[i].z - ni[i - 1].z);
+        ++count;
+      }
+    mac_length_ = count > 0 ? sum / count : 1.0;
+  }
   Mf_ = model_.Restrict(model_.M());
   Kf_ = model_.Restrict(K_full);
   Cf_ = model_.Restrict(C_full);
@@ -201,7 +214,8 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   const SparseMatrixD Ksym = 0.5 * (Kf_ + Kt);
   const SparseMatrixD Kskew = 0.5 * (Kf_ - Kt);
   const Eigen::MatrixXd Kd = Eigen::MatrixXd(Ksym);
-  shift_ = options_.shift > 0 ? options_.shift : std::pow(2.0 * kPi * 10.0, 2);
+  const double base_shift = options_.shift > 0 ? options_.shift : std::pow(2.0 * kPi * 10.0, 2);
+  shift_ = base_shift;
   SymmetricEigenResult eig;
   for (int attempt = 0; attempt < 40; ++attempt) {
     Eigen::MatrixXd Ks = Kd + shift_ * Md;
@@ -234,6 +248,14 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
       omega2_(k) = v.dot(Ksym * v) / vmv;
     }
   }
+
+  // Rigid-body modes: the Cholesky factor of K + sigma M leaves them an
+  // omega^2 of rounding size (up to eps omega_max^2 / sigma relative to
+  // sigma). Below 1e-6 sigma (0.01 Hz for the default shift) omega^2 is set to
+  // zero, so that the reduced problem keeps exact rigid-body modes.
+  const double zero2 = 1e-6 * base_shift;
+  for (long k = 0; k < nf; ++k)
+    if (std::abs(omega2_(k)) <= zero2) omega2_(k) = 0.0;
 
   // Retained modes.
   const double band_w = options_.max_frequency_hz > 0 ? 2.0 * kPi * options_.max_frequency_hz
@@ -314,8 +336,19 @@ ModalResult ModalSolver::Solve(double omega) const {
   Refiner refiner{Mf_, Cf_ + omega * Gf_, Kf_, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
                   norm_K_};
   const Eigen::MatrixXd P = phi_.leftCols(m);
+  // Rigid-body (zero) eigenvalues form Jordan blocks that rounding splits into
+  // +-delta, real or imaginary, delta ~ sqrt(eps ||A||). Below `zero_tol` an
+  // eigenvalue is zero; each independent zero shape is reported once, with
+  // lambda = 0 exactly.
+  const double zero_tol = 1e-6 * std::sqrt(shift_) +
+                          100.0 * std::sqrt(std::numeric_limits<double>::epsilon() * S.maxCoeff());
+  std::vector<Eigen::VectorXcd> zero_shapes;
   for (int j = 0; j < 2 * m; ++j) {
     cd lam = eig.values(j);
+    if (std::abs(lam) < zero_tol) {
+      zero_shapes.push_back(eig.vectors.col(j).head(m).cwiseQuotient(S.cast<cd>()));
+      continue;
+    }
     if (lam.imag() < 0.0) continue;
     if (std::abs(lam.imag()) > band_w) continue;
     if (lam.imag() == 0.0 && std::abs(lam) > band_w) continue;
@@ -336,6 +369,23 @@ ModalResult ModalSolver::Solve(double omega) const {
     }
     mode.shape = model_.Expand(v);
     res.modes.push_back(std::move(mode));
+  }
+  if (!zero_shapes.empty()) {
+    Eigen::MatrixXcd Y(m, static_cast<long>(zero_shapes.size()));
+    for (size_t k = 0; k < zero_shapes.size(); ++k)
+      Y.col(static_cast<long>(k)) = zero_shapes[k] / zero_shapes[k].norm();
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(Y, Eigen::ComputeThinU);
+    const auto& sv = svd.singularValues();
+    for (long k = 0; k < sv.size(); ++k) {
+      if (sv(k) < 1e-6 * sv(0)) break;
+      Mode mode;
+      mode.lambda = 0.0;
+      Eigen::VectorXcd v = P.cast<cd>() * svd.matrixU().col(k);
+      mode.backward_error = refiner.BackwardError(0.0, v);
+      mode.refined = true;  // exact: K v = 0 to rounding
+      mode.shape = model_.Expand(v);
+      res.modes.push_back(std::move(mode));
+    }
   }
   std::sort(res.modes.begin(), res.modes.end(), [](const Mode& a, const Mode& b) {
     if (a.lambda.imag() != b.lambda.imag()) return a.lambda.imag() < b.lambda.imag();

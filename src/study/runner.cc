@@ -53,12 +53,17 @@ RunResults RunAnalyses(const Study& study) {
     out.check_modes = std::max(out.check_modes, solver.check_modes());
     out.analyses.push_back("campbell");
     if (study.critical_speeds.enabled) {
-      out.critical_speeds = CriticalSpeeds(solver, out.campbell, study.critical_speeds.harmonics);
-      for (const auto& c : out.critical_speeds)
-        if (!c.converged)
+      // Only confirmed crossings are reported; the others are warnings.
+      for (const auto& c : CriticalSpeeds(solver, out.campbell, study.critical_speeds.harmonics)) {
+        if (c.converged) {
+          out.critical_speeds.push_back(c);
+        } else {
           out.warnings.push_back(fmt::format(
-              "critical speed of mode {} ({}X) near {:.1f} rpm did not converge", c.mode,
-              c.harmonic, c.speed * 60.0 / (2.0 * 3.14159265358979323846)));
+              "possible {}X crossing of mode {} near {:.1f} rpm not confirmed (the tracked mode "
+              "jumps there; refine the speed grid)",
+              c.harmonic, c.mode, c.speed * 60.0 / (2.0 * 3.14159265358979323846)));
+        }
+      }
       out.analyses.push_back("critical_speeds");
     }
   }

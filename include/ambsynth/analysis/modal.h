@@ -29,6 +29,10 @@
 // -2 pi sigma / omega. Whirl is forward when every node with a visible orbit
 // turns x -> y (with the spin), backward when every such node turns the other
 // way, mixed otherwise (also for planar orbits and real eigenvalues).
+// Rigid-body modes (basis omega^2 below 1e-6 of the shift, i.e. below
+// 0.01 Hz by default; zero eigenvalues, Jordan blocks of the first-order form)
+// are reported once per independent shape with lambda = 0 exactly; rounding
+// would otherwise show them as pairs +-delta with damping ratios of +-1.
 // At Omega = 0 an isotropic rotor has double eigenvalues; each such pair is
 // rotated within its eigenspace into its forward and backward members, so
 // Campbell tracking starts from circular shapes.
@@ -93,8 +97,11 @@ void FillModalQuantities(Mode* mode);
 /// Whirl of a full-DOF shape.
 Whirl ClassifyWhirl(const Eigen::VectorXcd& shape, int nodes);
 
-/// |a^H b|^2 / (|a|^2 |b|^2), translational DOFs only.
-double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);
+/// Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2) on all DOFs, with the
+/// rotations (rad) multiplied by `rotation_length` (m) so that they weigh like
+/// translations; translations alone cannot tell modes apart when few nodes
+/// are free to translate.
+double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double rotation_length);
 
 /// Speed-independent modal basis and projected matrices of a structure; then
 /// Solve(Omega) per speed. Immutable after construction: Solve is const and
@@ -119,6 +126,8 @@ class ModalSolver {
   const Eigen::MatrixXd& basis() const { return phi_; }
   /// Projected gyroscopic matrix (n x n).
   const Eigen::MatrixXd& reduced_G() const { return Gr_; }
+  /// Mean element length (m), the rotation weight of Mac().
+  double mac_length() const { return mac_length_; }
   bool ok() const { return ok_; }
   const std::string& message() const { return message_; }
 
@@ -138,6 +147,7 @@ class ModalSolver {
   Eigen::VectorXd omega2_;  // all basis modes
   Eigen::MatrixXd Kr_, Cr_, Gr_;  // n x n (Kr = Lambda + projected skew part of K)
   double shift_ = 0.0;
+  double mac_length_ = 1.0;
   int n_ = 0, n_check_ = 0;
   bool ok_ = true;
   std::string message_;

@@ -47,7 +47,9 @@ struct SectionSpec {
   int material = -1;            ///< index into RotorModelSpec::materials
   int elements = 1;
   double shear_coefficient = 0.0;  ///< <= 0: Cowper
-  /// Optional non-structural added mass per length (kg/m), e.g. laminations.
+  /// Optional non-structural added mass per length (kg/m), e.g. laminations;
+  /// always lumped (half of each element's share on each of its nodes), also
+  /// in consistent-mass bodies, and without rotary inertia.
   double added_mass_per_length = 0.0;
 };
 
