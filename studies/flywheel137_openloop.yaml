@@ -2,11 +2,12 @@
 # (seed paper 002, Lei & Palazzolo, J. Sound Vib. 314 (2008) 19-38, sec. 3).
 #
 # What it shows: the structure of ../configs/rotors/flywheel137.yaml (stator
-# 1-71, rotor 72-126, housing 127-137; 548 DOF) with the magnetic bearings as
-# equivalent springs/dampers and the motor-generator's negative stiffness, i.e.
-# the paper's "open-loop study" (its Figs. 4-6): natural frequencies at 0 and
-# 20,000 rpm, the Campbell diagram 0-25,000 rpm, 1X critical speeds, and the
-# undamped critical speed map against the bearing stiffness.
+# 1-71, rotor 72-126, housing 127-137; 548 DOF) with the magnetic bearings
+# (../configs/bearings/flywheel137_amb.yaml) reduced to their equivalent PD law,
+# i.e. springs/dampers of 3.148e6 N/m and 133.6 N s/m, and the motor-generator's
+# negative stiffness: the paper's "open-loop study" (its Figs. 4-6): natural
+# frequencies at 0 and 20,000 rpm, the Campbell diagram 0-25,000 rpm, 1X critical
+# speeds, and the undamped critical speed map against the bearing stiffness.
 #
 # Run (from the repository root; about 2.5 s on 2 idle cores, UCS map ~half):
 #   ambsynth run studies/flywheel137_openloop.yaml --out /tmp/flywheel_out
@@ -31,7 +32,7 @@
 #   - critical_speeds.csv (1X): 231/231 rpm (assembly translation), 328 rpm
 #     (assembly tilt, backward), 355 rpm (assembly tilt, forward: the conical
 #     1X crossing "well below 4000 rpm", paper L380-384), then the rotor-stator
-#     modes at 7000 (backward conical), 8005/8176 (cylindrical) and 13,568 rpm
+#     modes at 6999 (backward conical), 8004/8175 (cylindrical) and 13,568 rpm
 #     (forward conical, possible because Ip/It < 1, paper L611-612). The first
 #     bending mode is crossed only at ~32,950 rpm, beyond 25,000 rpm (L384-385).
 #   - ucs_map.csv: the 8 lowest synchronous critical speeds against the
@@ -53,7 +54,7 @@ study:
   description: >-
     Open-loop modal, Campbell, 1X critical speed and UCS analysis of the
     representative 137-node / 548-DOF inside-out flywheel of seed paper 002
-    (bearings as 17,977 lbf/in springs, motor-generator -5000 lbf/in).
+    (magnetic bearings as their equivalent PD springs of 17,977 lbf/in, motor-generator -5000 lbf/in).
 model: {include: ../configs/rotors/flywheel137.yaml}
 numerics:
   # 60 retained modes keep the in-band eigenvalues converged to ~1e-5 between

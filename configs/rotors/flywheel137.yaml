@@ -56,11 +56,11 @@
 #      must be of another conical mode. Here it is the whole rotor+stator assembly
 #      tilting on the 100 lbf/in end-plate springs: 5.68 Hz at 0 rpm, forward
 #      branch 23.4 Hz at 20,000 rpm, 1X crossing at 355 rpm. This model also has
-#      1X crossings of the rotor-stator modes at 7000 (backward conical), 8005 and
-#      8176 (cylindrical) and 13,568 rpm (forward conical). The paper's "critical
+#      1X crossings of the rotor-stator modes at 6999 (backward conical), 8004 and
+#      8175 (cylindrical) and 13,568 rpm (forward conical). The paper's "critical
 #      speed below 5000 rev/min for the complete speed interval" (L377-378) cannot
 #      hold for them: rotor-stator modes at 131-149 Hz that fall slowly or rise with
-#      speed must meet 1X at 7000 rpm or above. It is read as a statement about the
+#      speed must meet 1X at 6999 rpm or above. It is read as a statement about the
 #      mode drawn in its Fig. 6 only.
 #
 # Assumptions:
@@ -69,9 +69,11 @@
 #    right: two such bearings (296,512 N/m) could not hold the rotor against the
 #    motor's -875,634.5 N/m. With this k and the rigid-check frequencies the rotor
 #    mass follows: m = (2k - 875,634.5 N/m) / (2 pi 124.5 Hz)^2 = 8.9 kg.
-#    c = 105 N s/m = (Kd/Kp)(Keff + |Kpos|) with Kp = 6, Kd = 0.0002 (L553) and
-#    Kpos (not given) taken as 0, i.e. a lower bound. The paper does not say which
-#    stiffness its rigid check used; here it is the same bearings.
+#    The bearings are ../bearings/flywheel137_amb.yaml: Ki = 156.58 N/A (the paper's),
+#    Ks = 0.859e6 N/m from the chosen geometry, amplifier and sensor gains chosen so
+#    that Kp = 6 gives this Keff (3.1484e6 N/m), hence c = (Kd/Kp)(Keff + Ks) =
+#    133.6 N s/m with Kd = 0.0002 (L553). The paper does not say which stiffness its
+#    rigid check used; here it is the same bearings.
 #  - Rotor: a carbon/epoxy tube, OD 250.4 mm, ID 214.9 mm, 427.2 mm long, 8.87 kg,
 #    Ip 0.121 kg m^2, It 0.195 kg m^2 about its mass centre, rim speed 262 m/s and
 #    about 265 kJ at 20,000 rpm. The bearing targets and motor magnets on its bore
@@ -136,8 +138,12 @@ disks:
 springs:
   - {name: endplate_left, node: 2, to: ground, k: 100 lbf/in}
   - {name: endplate_right, node: 70, to: ground, k: 100 lbf/in}
-  - {name: brg_left, node: 16, to: 81, k: 17977 lbf/in, c: 105 N*s/m}
-  - {name: brg_right, node: 51, to: 113, k: 17977 lbf/in, c: 105 N*s/m}
   - {name: motor_generator, node: 33, to: 98, k: -5000 lbf/in}
   - {name: housing_mount_left, node: 127, to: ground, k: 1e9 N/m}
   - {name: housing_mount_right, node: 137, to: ground, k: 1e9 N/m}
+# The magnetic bearings (actuator, amplifier, sensors: ../bearings/flywheel137_amb.yaml).
+# With their equivalent PD law (Kp = 6, Kd = 0.0002 s) each also acts as a spring of
+# its name, k = 3.1484e6 N/m and c = 133.6 N s/m per axis, rotor against stator.
+bearings:
+  - {name: brg_left, rotor_node: 81, stator_node: 16, include: ../bearings/flywheel137_amb.yaml}
+  - {name: brg_right, rotor_node: 113, stator_node: 51, include: ../bearings/flywheel137_amb.yaml}

@@ -11,8 +11,10 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/report/actuator_report.h"
 #include "ambsynth/report/run_output.h"
 #include "ambsynth/rotor/rotor_model.h"
+#include "ambsynth/study/bearing_config.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
@@ -61,6 +63,13 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   return 0;
 }
 
+int ActuatorCommand(const std::string& file, const std::vector<std::string>& sets, double max_voltage) {
+  const ActuatorFile f = LoadActuatorFile(file, sets);
+  const nlohmann::json j = ActuatorReport(f.actuator, f.bearing ? &*f.bearing : nullptr, max_voltage);
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,6 +91,15 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "Output directory (default results/<study>/<run_id>)");
   run->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
 
+  double max_voltage = 0.0;
+  auto* actuator = app.add_subcommand(
+      "actuator", "Print the derived properties of an actuator or bearing file as JSON");
+  actuator->add_option("file", file, "Actuator or bearing YAML file")->required();
+  actuator->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+  actuator->add_option("--max-voltage", max_voltage,
+                       "Supply voltage (V) for the slew-rate limit (default: the amplifier's)")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,6 +109,7 @@ int main(int argc, char** argv) {
   try {
     if (*validate) return Validate(file, sets);
     if (*run) return Run(file, sets, out);
+    if (*actuator) return ActuatorCommand(file, sets, max_voltage);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -31,6 +31,9 @@ RunResults RunAnalyses(const Study& study) {
   out.model = std::make_unique<RotorModel>(study.model);
   const RotorModel& model = *out.model;
   out.warnings = model.warnings();
+  for (const auto& b : study.bearings)
+    for (const auto& w : BearingWarnings(b))
+      out.warnings.push_back(fmt::format("bearing '{}': {}", b.name, w));
 
   if (study.modal.enabled) {
     ModalSolver solver(model, MakeModalOptions(study, study.modal.max_frequency_hz));

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "ambsynth/rotor/matrix_import.h"
+#include "ambsynth/study/bearing_config.h"
 #include "ambsynth/study/config_reader.h"
 
 namespace ambsynth {
@@ -70,9 +71,12 @@ class ModelParser {
       for (const auto& d : RequireSeq(*n, "disks").items()) ParseDisk(d);
     if (const ConfigNode* n = r.Node("point_masses"))
       for (const auto& d : RequireSeq(*n, "point_masses").items()) ParsePointMass(d);
+    std::set<std::string> snames;
     if (const ConfigNode* n = r.Node("springs")) {
-      std::set<std::string> snames;
       for (const auto& s : RequireSeq(*n, "springs").items()) ParseSpring(s, &snames);
+    }
+    if (const ConfigNode* n = r.Node("bearings")) {
+      for (const auto& b : RequireSeq(*n, "bearings").items()) ParseModelBearing(b, &snames);
     }
     if (const ConfigNode* n = r.Node("constraints")) {
       for (const auto& c : RequireSeq(*n, "constraints").items()) ParseConstraint(c);
@@ -290,6 +294,36 @@ class ModelParser {
     spec_.springs.push_back(sp);
   }
 
+  // A magnetic bearing; with an equivalent PD law it also becomes a spring of
+  // the same name (so open-loop analyses and the UCS map see it).
+  void ParseModelBearing(const ConfigNode& b, std::set<std::string>* names) {
+    NodeResolver resolve = [this](const ConfigNode& v, const std::string& key) {
+      return NodeRef(v, key);
+    };
+    BearingSpec bs = ParseBearing(b, resolve, true);
+    if (!names->insert(bs.name).second) {
+      const ConfigNode* n = b.Find("name");
+      throw InputError(n ? n->mark() : b.mark(), "bearing: name already used by a spring or bearing",
+                       "name", bs.name);
+    }
+    if (bs.equivalent_pd) {
+      const Actuator act(bs.actuator);
+      const EquivalentStiffness ex = EquivalentPdStiffness(act, bs.amplifier, bs.sensor_x, *bs.equivalent_pd);
+      const EquivalentStiffness ey = EquivalentPdStiffness(act, bs.amplifier, bs.sensor_y, *bs.equivalent_pd);
+      const double ca = std::cos(bs.frame_angle), sa = std::sin(bs.frame_angle);
+      Eigen::Matrix2d rot;
+      rot << ca, -sa, sa, ca;  // bearing axes in model coordinates (columns)
+      SpringSpec sp;
+      sp.name = bs.name;
+      sp.node_i = bs.rotor_node;
+      sp.node_j = bs.stator_node;
+      sp.k = rot * Eigen::Vector2d(ex.k, ey.k).asDiagonal() * rot.transpose();
+      sp.c = rot * Eigen::Vector2d(ex.c, ey.c).asDiagonal() * rot.transpose();
+      spec_.springs.push_back(sp);
+    }
+    bearings_.push_back(std::move(bs));
+  }
+
   void ParseConstraint(const ConfigNode& c) {
     MapReader r(c, "constraint");
     ConstraintSpec cs;
@@ -317,11 +351,19 @@ class ModelParser {
 
   RotorModelSpec spec_;
   int total_nodes_ = 0;
+
+ public:
+  std::vector<BearingSpec> bearings_;
 };
 
 }  // namespace
 
-RotorModelSpec ParseRotorModel(const ConfigNode& node) { return ModelParser().Parse(node); }
+RotorModelSpec ParseRotorModel(const ConfigNode& node, std::vector<BearingSpec>* bearings) {
+  ModelParser p;
+  RotorModelSpec spec = p.Parse(node);
+  if (bearings) *bearings = std::move(p.bearings_);
+  return spec;
+}
 
 Study ParseStudy(const ConfigNode& root, const std::string& file) {
   Study st;
@@ -336,7 +378,7 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     st.description = s.String("description", "");
     s.Finish();
   }
-  st.model = ParseRotorModel(r.RequiredNode("model"));
+  st.model = ParseRotorModel(r.RequiredNode("model"), &st.bearings);
   if (const ConfigNode* n = r.Node("numerics")) {
     MapReader nr(*n, "numerics");
     st.numerics.modes = nr.Int("modes", 0);

@@ -111,14 +111,23 @@ TEST(Flywheel137, TopologyMatchesPaper) {
   EXPECT_EQ(mg.node_j, 97);
   EXPECT_NEAR(mg.k(0, 0), -875634.5, 1.0);
   EXPECT_NEAR(mg.k(1, 1), -875634.5, 1.0);
-  // L202-203: bearings stator 16 <-> rotor 81 and stator 51 <-> rotor 113, with
-  // the Keff of L554-555 read as 17,977 lb/in = 3.148e6 N/m (model header).
+  // L202-203: bearings stator 16 <-> rotor 81 and stator 51 <-> rotor 113. They are
+  // magnetic bearings (configs/bearings/flywheel137_amb.yaml) whose equivalent PD
+  // law (Kp = 6, Kd = 0.0002 s, L553) gives the Keff of L554-555 read as
+  // 17,977 lb/in = 3.148255e6 N/m (model header); the bearing file's gains were
+  // rounded to 4 digits, so within 0.01 %. Damping (Kd/Kp)(Keff + Ks) = 133.6 N s/m.
+  ASSERT_EQ(st.bearings.size(), 2u);
   for (auto [name, ns, nr] : {std::tuple<const char*, int, int>{"brg_left", 16, 81},
                               {"brg_right", 51, 113}}) {
     const SpringSpec& s = SpringNamed(st.model, name);
-    EXPECT_EQ(s.node_i, ns - 1);
-    EXPECT_EQ(s.node_j, nr - 1);
-    EXPECT_NEAR(s.k(0, 0), 3.148255e6, 10.0);
+    EXPECT_EQ(s.node_i, nr - 1);
+    EXPECT_EQ(s.node_j, ns - 1);
+    EXPECT_NEAR(s.k(0, 0), 3.148255e6, 1e-4 * 3.148255e6);
+    EXPECT_NEAR(s.k(1, 1), s.k(0, 0), 1e-9);
+    EXPECT_NEAR(s.k(0, 1), 0.0, 1e-9);
+    // Hand value from the bearing file: Ki = mu0 N^2 A cos(a) i0 / ge^2 = 156.567 N/A,
+    // c = Kd Gsen GPA Ki = 0.0002 * 7874 * 0.5418 * 156.567 = 133.59 N s/m.
+    EXPECT_NEAR(s.c(0, 0), 133.59, 0.01);
   }
   // Connected nodes at the same axial position (model header: z = 80, 230, 380 mm).
   for (auto [a, b] : {std::pair<int, int>{16, 81}, {33, 98}, {51, 113}}) {
@@ -143,7 +152,7 @@ TEST(Flywheel137, StiffGroundedRigidRotorModes) {
   // L209-212: rigid-rotor model 67, 124, 125, 274 Hz; the header claims within 0.05 Hz.
   const double paper[4] = {67.0, 124.0, 125.0, 274.0};
   // Representative-model golden values.
-  const double golden[4] = {66.993, 123.978, 124.983, 273.974};
+  const double golden[4] = {66.993, 123.973, 124.977, 273.971};
   // Model header, interpretation (1).
   const Whirl whirl[4] = {Whirl::kBackward, Whirl::kForward, Whirl::kBackward, Whirl::kForward};
   for (int k = 0; k < 4; ++k) {
@@ -204,11 +213,11 @@ TEST_F(Flywheel137OpenLoop, RigidBodyAndFirstBendingModes) {
   // end-plate springs, rotor-vs-stator cylindrical mode.
   EXPECT_NEAR(r0.modes[0].freq_hz, 3.844, 1e-3);
   EXPECT_NEAR(r0.modes[2].freq_hz, 5.680, 1e-3);
-  EXPECT_NEAR(r0.modes[4].freq_hz, 131.112, 1e-3);
+  EXPECT_NEAR(r0.modes[4].freq_hz, 131.106, 1e-3);
   // L353-354: highest rigid-body mode (conical) 933.9 rad/s = 148.6 Hz; the header
-  // claims within 0.05 Hz. Representative-model golden value 148.601 Hz.
+  // claims within 0.05 Hz. Representative-model golden value 148.591 Hz.
   EXPECT_NEAR(r0.modes[6].freq_hz, 148.6, 0.05);
-  EXPECT_NEAR(r0.modes[7].freq_hz, 148.601, 1e-3);
+  EXPECT_NEAR(r0.modes[7].freq_hz, 148.591, 1e-3);
   // L354-355: first bending mode 3450.5 rad/s = 549.16 Hz; the header claims within
   // 0.2 Hz. Representative-model golden value 549.261 Hz.
   EXPECT_NEAR(r0.modes[8].freq_hz, 549.16, 0.2);
@@ -265,8 +274,8 @@ TEST_F(Flywheel137OpenLoop, ConicalModesSplitWithSpeed) {
   }
   // Representative-model golden values at 20,000 rpm (the tracked backward branch
   // has exchanged character with the backward cylindrical mode by then).
-  EXPECT_NEAR(freq(20, id_f), 274.223, 2e-3);
-  EXPECT_NEAR(freq(20, id_b), 135.081, 2e-3);
+  EXPECT_NEAR(freq(20, id_f), 274.218, 2e-3);
+  EXPECT_NEAR(freq(20, id_b), 135.073, 2e-3);
   EXPECT_NEAR(freq(20, id_af), 23.367, 2e-3);
   EXPECT_NEAR(freq(20, id_ab), 1.152, 2e-3);
 }
@@ -286,8 +295,8 @@ TEST_F(Flywheel137OpenLoop, CriticalSpeeds) {
   // forward 231, 355, 8005, 13568; backward 231, 328, 7000, 8176.
   ASSERT_EQ(fwd.size(), 4u);
   ASSERT_EQ(bwd.size(), 4u);
-  const double gf[4] = {230.64, 355.21, 8004.81, 13568.43};
-  const double gb[4] = {230.61, 328.01, 6999.66, 8175.84};
+  const double gf[4] = {230.64, 355.21, 8004.37, 13567.82};
+  const double gb[4] = {230.61, 328.01, 6999.36, 8175.33};
   for (int k = 0; k < 4; ++k) {
     EXPECT_NEAR(fwd[k], gf[k], 0.05) << k;
     EXPECT_NEAR(bwd[k], gb[k], 0.05) << k;

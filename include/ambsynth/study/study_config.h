@@ -15,6 +15,9 @@
 //     springs:   [{name, node, to (node number or "ground"), k | kxx kxy kyx kyy,
 //                  c | cxx cxy cyx cyy, k_tilt, c_tilt}]
 //     constraints: [{node, dofs: [x, y, a, b]} | {node, type: pinned | fixed}]
+//     bearings:  [{name, rotor_node, stator_node, include: ../bearings/X.yaml, ...}]
+//                magnetic bearings, see study/bearing_config.h; one with
+//                `equivalent_pd` also becomes a spring of its name
 //   numerics: {modes, check_modes, modal_shift, refine, short_element_ratio}
 //   analyses:
 //     modal:           {speed | speeds, max_frequency, shapes}
@@ -31,6 +34,7 @@
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
+#include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/config_tree.h"
 
@@ -72,6 +76,7 @@ struct Study {
   std::string description;
   std::string file;  ///< path of the study file
   RotorModelSpec model;
+  std::vector<BearingSpec> bearings;  ///< magnetic bearings (model.bearings)
   NumericsSpec numerics;
   ModalAnalysisSpec modal;
   CampbellSpec campbell;
@@ -85,7 +90,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file);
 /// Loads a study file, applies "--set PATH=VALUE" overrides in order, parses.
 Study LoadStudy(const std::string& path, const std::vector<std::string>& overrides = {});
 
-/// The rotor-model part alone (used by ParseStudy and by component tests).
-RotorModelSpec ParseRotorModel(const ConfigNode& node);
+/// The rotor-model part alone (used by ParseStudy and by component tests);
+/// the model's magnetic bearings go to `bearings` when given.
+RotorModelSpec ParseRotorModel(const ConfigNode& node, std::vector<BearingSpec>* bearings = nullptr);
 
 }  // namespace ambsynth
