@@ -24,8 +24,8 @@ bool WhirlCompatible(Whirl a, Whirl b) {
 // Pairs are ranked by MAC, with a small preference for the nearer frequency
 // so that modes of near-equal shape (a forward and a backward member) pair by
 // continuity of frequency.
-std::vector<int> Pair(const std::vector<Mode>& prev, const std::vector<Mode>& cur,
-                      double threshold, double mac_length) {
+std::vector<int> Pair(const std::vector<Mode>& prev, const std::vector<Mode>& cur, double threshold,
+                      double mac_length) {
   std::vector<std::tuple<double, int, int>> cand;
   for (size_t i = 0; i < prev.size(); ++i)
     for (size_t j = 0; j < cur.size(); ++j) {
@@ -159,7 +159,8 @@ std::vector<CriticalSpeed> CriticalSpeeds(const ModalSolver& solver, const Campb
     }
   }
   std::sort(out.begin(), out.end(), [](const CriticalSpeed& a, const CriticalSpeed& b) {
-    return std::make_tuple(a.harmonic, a.speed, a.mode) < std::make_tuple(b.harmonic, b.speed, b.mode);
+    return std::make_tuple(a.harmonic, a.speed, a.mode) <
+           std::make_tuple(b.harmonic, b.speed, b.mode);
   });
   return out;
 }
@@ -173,8 +174,8 @@ UcsResult UcsMap(const RotorModel& model, const UcsOptions& options) {
       throw std::invalid_argument(fmt::format("no spring named '{}'", name));
   }
   for (const auto& s : model.spec().springs) {
-    bool v = std::find(options.springs.begin(), options.springs.end(), s.name) !=
-             options.springs.end();
+    bool v =
+        std::find(options.springs.begin(), options.springs.end(), s.name) != options.springs.end();
     (v ? varied : fixed).push_back(s);
   }
   const SparseMatrixD K0 = model.KElements() + model.SpringStiffness(fixed);
@@ -204,14 +205,17 @@ UcsResult UcsMap(const RotorModel& model, const UcsOptions& options) {
       is(j) = 1.0 / std::sqrt(std::max(w2(j), 1e-300));
     }
     if (!positive) {
-      out.skipped.emplace_back(k, fmt::format("stiffness not positive definite (lowest omega^2 = "
-                                              "{:.4g} (rad/s)^2): statically unstable or unsupported",
-                                              w2(0)));
+      out.skipped.emplace_back(k,
+                               fmt::format("stiffness not positive definite (lowest omega^2 = "
+                                           "{:.4g} (rad/s)^2): statically unstable or unsupported",
+                                           w2(0)));
       continue;
     }
-    Eigen::MatrixXcd H = Eigen::MatrixXcd::Identity(n, n) -
-                         std::complex<double>(0, 1) * solver.reduced_G().cast<std::complex<double>>();
-    H = is.cast<std::complex<double>>().asDiagonal() * H * is.cast<std::complex<double>>().asDiagonal();
+    Eigen::MatrixXcd H =
+        Eigen::MatrixXcd::Identity(n, n) -
+        std::complex<double>(0, 1) * solver.reduced_G().cast<std::complex<double>>();
+    H = is.cast<std::complex<double>>().asDiagonal() * H *
+        is.cast<std::complex<double>>().asDiagonal();
     HermitianEigenResult he = HermitianEigen(H);
     if (he.info != 0) {
       out.skipped.emplace_back(k, fmt::format("LAPACK zheevd info {}", he.info));
@@ -226,7 +230,8 @@ UcsResult UcsMap(const RotorModel& model, const UcsOptions& options) {
       p.order = ++order;
       p.speed = 1.0 / std::sqrt(mu);
       Eigen::VectorXcd y = is.cast<std::complex<double>>().cwiseProduct(he.vectors.col(j));
-      Eigen::VectorXcd v = model.Expand(solver.basis().leftCols(n).cast<std::complex<double>>() * y);
+      Eigen::VectorXcd v =
+          model.Expand(solver.basis().leftCols(n).cast<std::complex<double>>() * y);
       p.whirl = ClassifyWhirl(v, model.nodes());
       out.points.push_back(p);
     }

@@ -21,9 +21,12 @@ using SparseMatrixC = Eigen::SparseMatrix<cd>;
 
 std::string ToString(Whirl w) {
   switch (w) {
-    case Whirl::kForward: return "forward";
-    case Whirl::kBackward: return "backward";
-    case Whirl::kMixed: return "mixed";
+    case Whirl::kForward:
+      return "forward";
+    case Whirl::kBackward:
+      return "backward";
+    case Whirl::kMixed:
+      return "mixed";
   }
   return "mixed";
 }
@@ -124,8 +127,8 @@ struct ModalSolver::Refiner {
   double nM, nD, nK;
 
   double BackwardError(cd lambda, const Eigen::VectorXcd& v) const {
-    Eigen::VectorXcd r = M.cast<cd>() * (lambda * lambda * v) + D.cast<cd>() * (lambda * v) +
-                         K.cast<cd>() * v;
+    Eigen::VectorXcd r =
+        M.cast<cd>() * (lambda * lambda * v) + D.cast<cd>() * (lambda * v) + K.cast<cd>() * v;
     const double denom = (std::norm(lambda) * nM + std::abs(lambda) * nD + nK) * v.lpNorm<1>();
     return denom > 0 ? r.lpNorm<1>() / denom : 0.0;
   }
@@ -275,7 +278,8 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
       if (omega2_(k) <= 25.0 * band_w * band_w) ++wide;
       if (omega2_(k) <= 900.0 * band_w * band_w) ++far;
     }
-    n_ = static_cast<int>(std::min<long>({nf, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
+    n_ = static_cast<int>(
+        std::min<long>({nf, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
     n_ = std::max(n_, std::min(in_band, static_cast<int>(nf)));
   }
   if (options_.check_modes > 0) {
@@ -333,7 +337,7 @@ ModalResult ModalSolver::Solve(double omega) const {
   Eigen::VectorXcd coarse;
   if (n_check_ < n_) coarse = ReducedEigenvalues(omega, n_check_);
 
-  Refiner refiner{Mf_, Cf_ + omega * Gf_, Kf_, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
+  Refiner refiner{Mf_,    Cf_ + omega * Gf_, Kf_, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
                   norm_K_};
   const Eigen::MatrixXd P = phi_.leftCols(m);
   // Rigid-body (zero) eigenvalues form Jordan blocks that rounding splits into

@@ -1,10 +1,10 @@
 // ambsynth command line. The only place that catches exceptions.
 //
 // Exit codes: 0 success, 1 a requested check failed, 2 bad input, 3 internal error.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,6 +35,8 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
   std::cout << "ok: study '" << st.name << "': " << model.nodes() << " nodes, " << model.dof()
             << " DOF, " << st.model.bodies.size() << " bodies\n";
   for (const auto& w : model.warnings()) spdlog::warn("{}", w);
+  for (const auto& b : st.bearings)
+    for (const auto& w : BearingWarnings(b)) spdlog::warn("bearing '{}': {}", b.name, w);
   return 0;
 }
 
@@ -63,9 +65,11 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   return 0;
 }
 
-int ActuatorCommand(const std::string& file, const std::vector<std::string>& sets, double max_voltage) {
+int ActuatorCommand(const std::string& file, const std::vector<std::string>& sets,
+                    double max_voltage) {
   const ActuatorFile f = LoadActuatorFile(file, sets);
-  const nlohmann::json j = ActuatorReport(f.actuator, f.bearing ? &*f.bearing : nullptr, max_voltage);
+  const nlohmann::json j =
+      ActuatorReport(f.actuator, f.bearing ? &*f.bearing : nullptr, max_voltage);
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -96,8 +100,9 @@ int main(int argc, char** argv) {
       "actuator", "Print the derived properties of an actuator or bearing file as JSON");
   actuator->add_option("file", file, "Actuator or bearing YAML file")->required();
   actuator->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
-  actuator->add_option("--max-voltage", max_voltage,
-                       "Supply voltage (V) for the slew-rate limit (default: the amplifier's)")
+  actuator
+      ->add_option("--max-voltage", max_voltage,
+                   "Supply voltage (V) for the slew-rate limit (default: the amplifier's)")
       ->check(CLI::PositiveNumber);
 
   try {

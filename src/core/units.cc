@@ -130,7 +130,7 @@ const std::map<std::string, UnitDef>& UnitTable() {
 
 const std::map<std::string, double>& Prefixes() {
   static const std::map<std::string, double> p = {
-      {"G", 1e9}, {"M", 1e6}, {"k", 1e3}, {"c", 1e-2}, {"m", 1e-3},
+      {"G", 1e9},  {"M", 1e6},         {"k", 1e3},         {"c", 1e-2}, {"m", 1e-3},
       {"u", 1e-6}, {"\xC2\xB5", 1e-6}, {"\xCE\xBC", 1e-6}, {"n", 1e-9}};
   return p;
 }
@@ -185,8 +185,7 @@ void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
     // A term: name up to an operator, '^', or whitespace.
     size_t start = i;
     while (i < unit.size() && unit[i] != '*' && unit[i] != '/' && unit[i] != '^' &&
-           !std::isspace(static_cast<unsigned char>(unit[i])) &&
-           !(unit[i] == '.' && i > start)) {
+           !std::isspace(static_cast<unsigned char>(unit[i])) && !(unit[i] == '.' && i > start)) {
       ++i;
     }
     std::string name = unit.substr(start, i - start);
@@ -206,14 +205,16 @@ void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
       divide = false;
     }
     UnitDef def;
-    if (!LookupUnit(name, &def)) throw std::invalid_argument(fmt::format("unknown unit '{}'", name));
+    if (!LookupUnit(name, &def))
+      throw std::invalid_argument(fmt::format("unknown unit '{}'", name));
     if (divide) power = -power;
     *factor *= std::pow(def.factor, power);
     *dimension = *dimension * def.dim.Pow(power);
     expect_term = false;
     divide = false;
   }
-  if (expect_term && !unit.empty()) throw std::invalid_argument(fmt::format("malformed unit '{}'", unit));
+  if (expect_term && !unit.empty())
+    throw std::invalid_argument(fmt::format("malformed unit '{}'", unit));
 }
 
 }  // namespace

@@ -48,8 +48,8 @@ SymmetricEigenResult SymmetricGeneralizedEigen(const Eigen::MatrixXd& A_in,
   const lapack_int n = static_cast<lapack_int>(A_in.rows());
   Eigen::MatrixXd A = A_in, B = B_in;
   r.values.resize(n);
-  r.info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'L', n, A.data(), n, B.data(), n,
-                          r.values.data());
+  r.info =
+      LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'L', n, A.data(), n, B.data(), n, r.values.data());
   r.vectors = std::move(A);
   return r;
 }

@@ -65,7 +65,8 @@ Actuator::Actuator(ActuatorSpec spec) : spec_(std::move(spec)) {
   }
   cos_a_ = std::cos(s.pole_angle);
   k_ = kMu0 * s.turns * s.turns * s.pole_area * cos_a_ / 4.0;
-  ge_ = s.gap + (s.iron_path_length > 0 ? s.iron_path_length / (2.0 * s.iron_relative_permeability) : 0.0);
+  ge_ = s.gap +
+        (s.iron_path_length > 0 ? s.iron_path_length / (2.0 * s.iron_relative_permeability) : 0.0);
 }
 
 double Actuator::Ki() const { return 4.0 * k_ * spec_.bias_current / (ge_ * ge_); }
@@ -78,7 +79,8 @@ double Actuator::Inductance() const {
 }
 double Actuator::WireArea() const {
   const WindingSpec& w = spec_.winding;
-  double d = w.wire_diameter > 0 ? w.wire_diameter : (w.wire_gauge >= 0 ? AwgDiameter(w.wire_gauge) : 0.0);
+  double d =
+      w.wire_diameter > 0 ? w.wire_diameter : (w.wire_gauge >= 0 ? AwgDiameter(w.wire_gauge) : 0.0);
   return d > 0 ? kPiLocal / 4.0 * d * d : kNaN;
 }
 double Actuator::Resistance() const {
@@ -121,9 +123,10 @@ std::vector<std::string> Actuator::Warnings() const {
   std::vector<std::string> w;
   const ActuatorSpec& s = spec_;
   if (s.saturation_flux_density > 0 && BiasFlux() > 0.5 * s.saturation_flux_density)
-    w.push_back(fmt::format("bias flux {:.3g} T is above half of saturation ({:.3g} T): little "
-                            "control range is left before the iron saturates",
-                            BiasFlux(), 0.5 * s.saturation_flux_density));
+    w.push_back(
+        fmt::format("bias flux {:.3g} T is above half of saturation ({:.3g} T): little "
+                    "control range is left before the iron saturates",
+                    BiasFlux(), 0.5 * s.saturation_flux_density));
   const double j = CurrentDensityAtBias();
   if (std::isfinite(j) && j > s.current_density_limit)
     w.push_back(fmt::format("current density at bias {:.3g} A/mm^2 exceeds the limit {:.3g} A/mm^2",
@@ -137,7 +140,8 @@ std::vector<std::string> Actuator::Warnings() const {
     w.push_back(fmt::format("load capacity {:.4g} N is below the declared static load {:.4g} N",
                             fmax, s.static_load));
   if (s.static_load > 0 && !std::isfinite(fmax))
-    w.push_back("a static load is declared but saturation_flux_density is not: load capacity unknown");
+    w.push_back(
+        "a static load is declared but saturation_flux_density is not: load capacity unknown");
   return w;
 }
 

@@ -15,7 +15,8 @@ Amplifier::Amplifier(const AmplifierSpec& spec, double R, double L) : spec_(spec
   if (!(spec_.gain > 0)) throw std::invalid_argument("gain: must be positive");
   if (spec_.bandwidth_hz > 0 && spec_.loop_gain > 0)
     throw std::invalid_argument("bandwidth: give bandwidth or loop_gain, not both");
-  if (!(R_ > 0 && L_ > 0)) throw std::invalid_argument("coil: resistance and inductance must be positive");
+  if (!(R_ > 0 && L_ > 0))
+    throw std::invalid_argument("coil: resistance and inductance must be positive");
   if (spec_.bandwidth_hz > 0) {
     loop_gain_ = kTwoPi * spec_.bandwidth_hz * L_;
   } else if (spec_.loop_gain > 0) {
@@ -50,15 +51,17 @@ std::vector<std::string> BearingWarnings(const BearingSpec& b) {
   const ActuatorSpec& a = b.actuator;
   const double peak = a.bias_current + a.max_control_current;
   if (b.amplifier.max_current > 0 && a.max_control_current > 0 && peak > b.amplifier.max_current)
-    w.push_back(fmt::format("bias + max control current {:.3g} A exceeds the amplifier's max_current {:.3g} A",
-                            peak, b.amplifier.max_current));
+    w.push_back(fmt::format(
+        "bias + max control current {:.3g} A exceeds the amplifier's max_current {:.3g} A", peak,
+        b.amplifier.max_current));
   if (b.equivalent_pd) {
     for (const auto* s : {&b.sensor_x, &b.sensor_y}) {
       const EquivalentStiffness e = EquivalentPdStiffness(act, b.amplifier, *s, *b.equivalent_pd);
       if (e.k <= 0) {
-        w.push_back(fmt::format("equivalent PD stiffness {:.4g} N/m is not positive: Kp does not "
-                                "overcome the negative stiffness Ks = {:.4g} N/m",
-                                e.k, act.Ks()));
+        w.push_back(
+            fmt::format("equivalent PD stiffness {:.4g} N/m is not positive: Kp does not "
+                        "overcome the negative stiffness Ks = {:.4g} N/m",
+                        e.k, act.Ks()));
         break;
       }
     }

@@ -6,10 +6,13 @@ namespace ambsynth {
 
 namespace {
 constexpr double kPiLocal = 3.14159265358979323846;
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
-nlohmann::json ActuatorReport(const ActuatorSpec& spec, const BearingSpec* bearing, double max_voltage) {
+nlohmann::json ActuatorReport(const ActuatorSpec& spec, const BearingSpec* bearing,
+                              double max_voltage) {
   const Actuator a(spec);
   if (!(max_voltage > 0) && bearing && bearing->amplifier.max_voltage > 0)
     max_voltage = bearing->amplifier.max_voltage;
@@ -37,22 +40,27 @@ nlohmann::json ActuatorReport(const ActuatorSpec& spec, const BearingSpec* beari
     ja["gain_A_per_V"] = amp.gain();
     ja["bandwidth_Hz"] = amp.BandwidthHz();
     ja["loop_gain_V_per_A"] = amp.LoopGain();
-    ja["max_voltage_V"] = Num(bearing->amplifier.max_voltage > 0 ? bearing->amplifier.max_voltage : NAN);
-    ja["max_current_A"] = Num(bearing->amplifier.max_current > 0 ? bearing->amplifier.max_current : NAN);
+    ja["max_voltage_V"] =
+        Num(bearing->amplifier.max_voltage > 0 ? bearing->amplifier.max_voltage : NAN);
+    ja["max_current_A"] =
+        Num(bearing->amplifier.max_current > 0 ? bearing->amplifier.max_current : NAN);
     j["amplifier"] = ja;
     nlohmann::json js = nlohmann::json::array();
     const char* axes[] = {"x", "y"};
     const SensorSpec* sensors[] = {&bearing->sensor_x, &bearing->sensor_y};
     for (int k = 0; k < 2; ++k) {
-      js.push_back({{"axis", axes[k]},
-                    {"gain_V_per_m", sensors[k]->gain},
-                    {"bandwidth_Hz", Num(sensors[k]->bandwidth_hz > 0 ? sensors[k]->bandwidth_hz : NAN)},
-                    {"angle_deg", sensors[k]->angle * 180.0 / kPiLocal}});
+      js.push_back(
+          {{"axis", axes[k]},
+           {"gain_V_per_m", sensors[k]->gain},
+           {"bandwidth_Hz", Num(sensors[k]->bandwidth_hz > 0 ? sensors[k]->bandwidth_hz : NAN)},
+           {"angle_deg", sensors[k]->angle * 180.0 / kPiLocal}});
     }
     j["sensors"] = js;
     if (bearing->equivalent_pd) {
-      const auto ex = EquivalentPdStiffness(a, bearing->amplifier, bearing->sensor_x, *bearing->equivalent_pd);
-      const auto ey = EquivalentPdStiffness(a, bearing->amplifier, bearing->sensor_y, *bearing->equivalent_pd);
+      const auto ex =
+          EquivalentPdStiffness(a, bearing->amplifier, bearing->sensor_x, *bearing->equivalent_pd);
+      const auto ey =
+          EquivalentPdStiffness(a, bearing->amplifier, bearing->sensor_y, *bearing->equivalent_pd);
       j["equivalent_pd"] = {{"kp", bearing->equivalent_pd->kp},
                             {"kd_s", bearing->equivalent_pd->kd},
                             {"k_N_per_m", {ex.k, ey.k}},

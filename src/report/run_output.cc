@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ambsynth/core/units.h"
+#include "ambsynth/report/actuator_report.h"
 #include "ambsynth/report/tables.h"
 
 namespace ambsynth {
@@ -39,17 +40,19 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
   const fs::path target = fs::path(dir);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  const fs::path stage =
-      parent / fmt::format(".{}.partial-{}", target.filename().string(), static_cast<long>(getpid()));
+  const fs::path stage = parent / fmt::format(".{}.partial-{}", target.filename().string(),
+                                              static_cast<long>(getpid()));
   fs::remove_all(stage);
   fs::create_directories(stage);
   try {
     const RotorModel& model = *res.model;
     if (!res.modal.empty()) {
       WriteModesCsv((stage / "modes.csv").string(), res.modal);
-      if (study.modal.shapes) WriteModeShapesCsv((stage / "mode_shapes.csv").string(), res.modal, model);
+      if (study.modal.shapes)
+        WriteModeShapesCsv((stage / "mode_shapes.csv").string(), res.modal, model);
     }
-    if (!res.campbell.points.empty()) WriteCampbellCsv((stage / "campbell.csv").string(), res.campbell, "open");
+    if (!res.campbell.points.empty())
+      WriteCampbellCsv((stage / "campbell.csv").string(), res.campbell, "open");
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
     if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
@@ -73,12 +76,20 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
                         {"last_node", first + body.NodeCount()},
                         {"mass_kg", model.BodyMass(static_cast<int>(b))}});
     }
-    j["model"] = {{"name", model.spec().name},
-                  {"nodes", model.nodes()},
-                  {"dof", model.dof()},
-                  {"free_dof", model.free_dofs().size()},
-                  {"states", 2 * model.dof()},
-                  {"bodies", bodies}};
+    j["model"] = {{"name", model.spec().name}, {"nodes", model.nodes()},
+                  {"dof", model.dof()},        {"free_dof", model.free_dofs().size()},
+                  {"states", 2 * model.dof()}, {"bodies", bodies}};
+    // Magnetic bearings: the derived actuator properties (same keys as
+    // `ambsynth actuator`) under their names.
+    nlohmann::json bearings = nlohmann::json::object();
+    for (const auto& b : study.bearings) {
+      nlohmann::json jb = ActuatorReport(b.actuator, &b, 0.0);
+      jb["rotor_node"] = b.rotor_node + 1;
+      jb["stator_node"] =
+          b.stator_node >= 0 ? nlohmann::json(b.stator_node + 1) : nlohmann::json("ground");
+      bearings[b.name] = jb;
+    }
+    if (!study.bearings.empty()) j["bearings"] = bearings;
     j["analyses"] = res.analyses;
     j["numerics"] = {{"retained_modes", res.retained_modes},
                      {"check_modes", res.check_modes},
@@ -88,8 +99,10 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (!res.critical_speeds.empty()) {
       nlohmann::json cs = nlohmann::json::array();
       for (const auto& c : res.critical_speeds)
-        cs.push_back({{"harmonic", c.harmonic}, {"mode", c.mode},
-                      {"speed_rpm", RadPerSecToRpm(c.speed)}, {"whirl", ToString(c.whirl)}});
+        cs.push_back({{"harmonic", c.harmonic},
+                      {"mode", c.mode},
+                      {"speed_rpm", RadPerSecToRpm(c.speed)},
+                      {"whirl", ToString(c.whirl)}});
       j["critical_speeds"] = cs;
     }
     j["warnings"] = res.warnings;

@@ -43,11 +43,13 @@ std::string ModeColumns(double speed, int mode, const Mode& m) {
 
 void WriteModesCsv(const std::string& path, const std::vector<ModalResult>& results) {
   Csv csv(path);
-  csv.Line("speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,"
-           "backward_error,convergence_change");
+  csv.Line(
+      "speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,"
+      "backward_error,convergence_change");
   for (const auto& r : results)
     for (size_t k = 0; k < r.modes.size(); ++k)
-      csv.Line(fmt::format("{},{:.3e},{:.3e}", ModeColumns(r.speed, static_cast<int>(k) + 1, r.modes[k]),
+      csv.Line(fmt::format("{},{:.3e},{:.3e}",
+                           ModeColumns(r.speed, static_cast<int>(k) + 1, r.modes[k]),
                            r.modes[k].backward_error, r.modes[k].convergence_change));
 }
 
@@ -76,8 +78,8 @@ void WriteCampbellCsv(const std::string& path, const CampbellResult& c, const st
   csv.Line("speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,loop");
   for (size_t s = 0; s < c.points.size(); ++s)
     for (size_t k = 0; k < c.points[s].modes.size(); ++k)
-      csv.Line(fmt::format("{},{}", ModeColumns(c.points[s].speed, c.ids[s][k] + 1, c.points[s].modes[k]),
-                           loop));
+      csv.Line(fmt::format(
+          "{},{}", ModeColumns(c.points[s].speed, c.ids[s][k] + 1, c.points[s].modes[k]), loop));
 }
 
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs) {

@@ -49,9 +49,9 @@ Eigen::Matrix<double, 4, 8> PlaneY() {
 ElementMatrices TimoshenkoBeam(double L, const TubeSection& s, const BeamMaterial& mat,
                                MassModel mass_model, double shear_coefficient) {
   AMB_CHECK(L > 0.0, "element length must be positive");
-  AMB_CHECK(s.outer_diameter > 0.0 && s.inner_diameter >= 0.0 &&
-                s.inner_diameter < s.outer_diameter,
-            "bad section");
+  AMB_CHECK(
+      s.outer_diameter > 0.0 && s.inner_diameter >= 0.0 && s.inner_diameter < s.outer_diameter,
+      "bad section");
   const double A = s.Area();
   const double I = s.SecondMoment();
   const double rho = mat.density;
@@ -66,9 +66,9 @@ ElementMatrices TimoshenkoBeam(double L, const TubeSection& s, const BeamMateria
   const double L2 = L * L;
 
   Mat4 k;
-  k << 12, 6 * L, -12, 6 * L,                          //
-      6 * L, (4 + phi) * L2, -6 * L, (2 - phi) * L2,   //
-      -12, -6 * L, 12, -6 * L,                         //
+  k << 12, 6 * L, -12, 6 * L,                         //
+      6 * L, (4 + phi) * L2, -6 * L, (2 - phi) * L2,  //
+      -12, -6 * L, 12, -6 * L,                        //
       6 * L, (2 - phi) * L2, -6 * L, (4 + phi) * L2;
   k *= E * I / (d * L2 * L);
 

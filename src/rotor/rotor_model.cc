@@ -29,7 +29,8 @@ void AddSpring(const SpringSpec& s, bool damping, Triplets* t) {
   auto add = [&](int ni, int nj, double sign) {
     for (int r = 0; r < 2; ++r)
       for (int c = 0; c < 2; ++c)
-        if (m(r, c) != 0.0) t->emplace_back(kDofPerNode * ni + r, kDofPerNode * nj + c, sign * m(r, c));
+        if (m(r, c) != 0.0)
+          t->emplace_back(kDofPerNode * ni + r, kDofPerNode * nj + c, sign * m(r, c));
     if (tilt != 0.0) {
       t->emplace_back(kDofPerNode * ni + kDofA, kDofPerNode * nj + kDofA, sign * tilt);
       t->emplace_back(kDofPerNode * ni + kDofB, kDofPerNode * nj + kDofB, sign * tilt);

@@ -33,7 +33,8 @@ double TemperatureValue(const ConfigNode& n, const std::string& key) {
       if (used != num.size()) throw std::invalid_argument("trailing text");
       return c + 273.15;
     } catch (const std::exception&) {
-      throw InputError(n.mark(), "malformed temperature (expected e.g. '20 degC' or '293.15 K')", key, s);
+      throw InputError(n.mark(), "malformed temperature (expected e.g. '20 degC' or '293.15 K')",
+                       key, s);
     }
   }
   return ScalarQuantity(n, key, Temperature());
@@ -41,8 +42,8 @@ double TemperatureValue(const ConfigNode& n, const std::string& key) {
 
 // Maps a magnetics-layer check ("field: why") to an InputError at that key in
 // the first of `maps` that has it (or at the first map itself).
-[[noreturn]] void Rethrow(const std::invalid_argument& e, const std::vector<const ConfigNode*>& maps,
-                          const std::string& what) {
+[[noreturn]] void Rethrow(const std::invalid_argument& e,
+                          const std::vector<const ConfigNode*>& maps, const std::string& what) {
   const std::string msg = e.what();
   const size_t colon = msg.find(": ");
   const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
@@ -81,7 +82,8 @@ SensorSpec ParseSensor(const ConfigNode& node, const std::string& what, const No
     };
     if (const ConfigNode* n = r.Node("node")) s.node = resolve(*n, "node");
     if (const ConfigNode* n = r.Node("reference_node")) {
-      s.reference_node = n->IsScalar() && n->scalar() == "ground" ? -2 : resolve(*n, "reference_node");
+      s.reference_node =
+          n->IsScalar() && n->scalar() == "ground" ? -2 : resolve(*n, "reference_node");
     }
     s.angle = r.Quantity("angle", dim::None(), default_angle);
   }
@@ -115,7 +117,8 @@ ActuatorSpec ParseActuator(const ConfigNode& node) {
   if (a.winding.wire_gauge == -1 && w.Has("wire_gauge"))
     w.Fail("wire_gauge", "unknown wire gauge (AWG 0 to 40 are known)");
   a.winding.mean_turn_length = w.Quantity("mean_turn_length", dim::Length(), 0.0);
-  if (const ConfigNode* t = w.Node("temperature")) a.winding.temperature = TemperatureValue(*t, "temperature");
+  if (const ConfigNode* t = w.Node("temperature"))
+    a.winding.temperature = TemperatureValue(*t, "temperature");
   a.winding.fill_factor = w.Quantity("fill_factor", dim::None(), 0.0);
   w.Finish();
   r.Finish();
@@ -180,9 +183,11 @@ BearingSpec ParseBearing(const ConfigNode& node, const NodeResolver& nodes, bool
     b.sensor_y.angle = 0.5 * kPiLocal;
   } else {
     b.sensor_x = ParseSensor(r.RequiredNode("sensor_x"), "bearing.sensor_x", nodes, 0.0, true);
-    b.sensor_y = ParseSensor(r.RequiredNode("sensor_y"), "bearing.sensor_y", nodes, 0.5 * kPiLocal, true);
+    b.sensor_y =
+        ParseSensor(r.RequiredNode("sensor_y"), "bearing.sensor_y", nodes, 0.5 * kPiLocal, true);
     if (std::abs(std::sin(b.sensor_y.angle - b.sensor_x.angle)) < 1e-3)
-      r.Fail("sensor_y", "the two sensors measure the same direction (their angles differ by 0 or 180 deg)");
+      r.Fail("sensor_y",
+             "the two sensors measure the same direction (their angles differ by 0 or 180 deg)");
   }
   if (const ConfigNode* n = r.Node("equivalent_pd")) {
     MapReader p(*n, "bearing.equivalent_pd");

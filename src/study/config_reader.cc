@@ -13,8 +13,8 @@ namespace ambsynth {
 MapReader::MapReader(const ConfigNode& node, std::string what)
     : node_(node), what_(std::move(what)) {
   if (!node_.IsMap()) {
-    throw InputError(node_.mark(), fmt::format("{} must be a mapping of keys to values", what_),
-                     "", node_.Describe());
+    throw InputError(node_.mark(), fmt::format("{} must be a mapping of keys to values", what_), "",
+                     node_.Describe());
   }
 }
 
@@ -39,10 +39,10 @@ const ConfigNode& MapReader::RequiredNode(const std::string& key) {
       const int d = EditDistance(k, key);
       if (d > 2 || d > static_cast<int>(key.size()) / 3) continue;
       const SourceMark* km = node_.KeyMark(k);
-      throw InputError(km ? *km : v.mark(),
-                       fmt::format("{}: unknown key; did you mean the required key '{}'?",
-                                   what_, key),
-                       k, v.Describe());
+      throw InputError(
+          km ? *km : v.mark(),
+          fmt::format("{}: unknown key; did you mean the required key '{}'?", what_, key), k,
+          v.Describe());
     }
     throw InputError(node_.mark(), fmt::format("{}: missing required key", what_), key);
   }
@@ -128,9 +128,7 @@ double MapReader::NonNegative(const std::string& key, const Dimension& d, double
 }
 
 int MapReader::Int(const std::string& key) { return ScalarInt(ScalarNode(key), key); }
-int MapReader::Int(const std::string& key, int fallback) {
-  return Node(key) ? Int(key) : fallback;
-}
+int MapReader::Int(const std::string& key, int fallback) { return Node(key) ? Int(key) : fallback; }
 
 bool MapReader::Bool(const std::string& key, bool fallback) {
   if (!Node(key)) return fallback;
@@ -140,9 +138,7 @@ bool MapReader::Bool(const std::string& key, bool fallback) {
   Fail(key, "expected true or false");
 }
 
-std::string MapReader::String(const std::string& key) {
-  return ScalarString(ScalarNode(key), key);
-}
+std::string MapReader::String(const std::string& key) { return ScalarString(ScalarNode(key), key); }
 std::string MapReader::String(const std::string& key, const std::string& fallback) {
   return Node(key) ? String(key) : fallback;
 }

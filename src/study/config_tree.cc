@@ -77,10 +77,14 @@ void ConfigNode::Erase(const std::string& key) {
 
 std::string ConfigNode::Describe() const {
   switch (kind_) {
-    case Kind::kNull: return "null";
-    case Kind::kScalar: return scalar_;
-    case Kind::kMap: return "{...}";
-    case Kind::kSeq: return "[...]";
+    case Kind::kNull:
+      return "null";
+    case Kind::kScalar:
+      return scalar_;
+    case Kind::kMap:
+      return "{...}";
+    case Kind::kSeq:
+      return "[...]";
   }
   return "";
 }
@@ -166,13 +170,13 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
         if (p.is_relative()) p = fs::path(base_dir) / p;
         std::error_code ec;
         if (!fs::is_regular_file(p, ec)) {
-          throw InputError(MarkOf(include->Mark(), file),
-                           fmt::format("cannot open included file '{}'",
-                                       p.lexically_normal().string()),
-                           "include", include->Scalar());
+          throw InputError(
+              MarkOf(include->Mark(), file),
+              fmt::format("cannot open included file '{}'", p.lexically_normal().string()),
+              "include", include->Scalar());
         }
-        ConfigNode base = LoadFileImpl(p.lexically_normal().string(),
-                                       MarkOf(include->Mark(), file), ctx);
+        ConfigNode base =
+            LoadFileImpl(p.lexically_normal().string(), MarkOf(include->Mark(), file), ctx);
         if (!base.IsMap()) {
           throw InputError(MarkOf(include->Mark(), file), "included file is not a mapping",
                            "include", include->Scalar());
@@ -316,8 +320,7 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
       }
       node = child;
     } else {
-      throw InputError(cl,
-                       fmt::format("override path does not resolve: '{}' is a scalar", walked),
+      throw InputError(cl, fmt::format("override path does not resolve: '{}' is a scalar", walked),
                        "--set", path);
     }
     walked += (walked.empty() ? "" : ".") + part;
@@ -355,7 +358,20 @@ std::string ClosestMatch(const std::string& word, const std::vector<std::string>
     }
   }
   int limit = std::max<int>(2, static_cast<int>(word.size()) / 3);
-  return best_d <= limit ? best : std::string();
+  if (best_d <= limit) return best;
+  // A truncated key ("saturation_flux" for "saturation_flux_density"): the one
+  // candidate that starts with the word, if the word is not too short.
+  if (word.size() >= 4) {
+    std::string prefixed;
+    for (const auto& c : candidates) {
+      if (c.size() > word.size() && c.compare(0, word.size(), word) == 0) {
+        if (!prefixed.empty()) return std::string();
+        prefixed = c;
+      }
+    }
+    return prefixed;
+  }
+  return std::string();
 }
 
 }  // namespace ambsynth

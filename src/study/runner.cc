@@ -1,9 +1,9 @@
 #include "ambsynth/study/runner.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace ambsynth {
 
@@ -21,7 +21,9 @@ namespace {
 void Accumulate(const ModalResult& r, RunResults* out) {
   out->max_convergence_change = std::max(out->max_convergence_change, r.max_convergence_change);
   out->max_backward_error = std::max(out->max_backward_error, r.max_backward_error);
-  if (!r.ok) out->warnings.push_back(fmt::format("modal solve at {:.6g} rad/s failed: {}", r.speed, r.message));
+  if (!r.ok)
+    out->warnings.push_back(
+        fmt::format("modal solve at {:.6g} rad/s failed: {}", r.speed, r.message));
 }
 }  // namespace
 
@@ -73,7 +75,8 @@ RunResults RunAnalyses(const Study& study) {
   if (study.ucs.enabled) {
     out.ucs = UcsMap(model, study.ucs.options);
     for (const auto& [k, why] : out.ucs.skipped)
-      out.warnings.push_back(fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
+      out.warnings.push_back(
+          fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
     out.analyses.push_back("ucs_map");
   }
   if (out.max_convergence_change > 1e-2)

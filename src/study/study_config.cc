@@ -123,9 +123,9 @@ class ModelParser {
       names.push_back(spec_.materials[i].name);
     }
     std::string hint = ClosestMatch(name, names);
-    r.Fail(key, fmt::format("unknown material{}",
-                            hint.empty() ? " (define it under model.materials)"
-                                         : fmt::format("; did you mean '{}'?", hint)));
+    r.Fail(key, fmt::format("unknown material{}", hint.empty()
+                                                      ? " (define it under model.materials)"
+                                                      : fmt::format("; did you mean '{}'?", hint)));
   }
 
   void ParseBody(const ConfigNode& b, std::set<std::string>* names) {
@@ -135,9 +135,9 @@ class ModelParser {
     if (!names->insert(body.name).second) r.Fail("name", "duplicate body name");
     const std::string what = fmt::format("body '{}'", body.name);
     body.spinning = r.Bool("spinning", false);
-    body.mass_model =
-        r.Choice("mass", {"consistent", "lumped"}, "consistent") == "lumped" ? MassModel::kLumped
-                                                                             : MassModel::kConsistent;
+    body.mass_model = r.Choice("mass", {"consistent", "lumped"}, "consistent") == "lumped"
+                          ? MassModel::kLumped
+                          : MassModel::kConsistent;
     body.z0 = r.Quantity("z0", dim::Length(), 0.0);
     const ConfigNode* sections = r.Node("sections");
     const ConfigNode* imp = r.Node("import");
@@ -218,10 +218,10 @@ class ModelParser {
   int NodeRef(const ConfigNode& n, const std::string& key) {
     const int v = ScalarInt(n, key);
     if (v < 1 || v > total_nodes_)
-      throw InputError(n.mark(),
-                       fmt::format("node number out of range (the model has nodes 1-{})",
-                                   total_nodes_),
-                       key, n.scalar());
+      throw InputError(
+          n.mark(),
+          fmt::format("node number out of range (the model has nodes 1-{})", total_nodes_), key,
+          n.scalar());
     return v - 1;
   }
   int NodeRef(MapReader& r, const std::string& key) { return NodeRef(r.RequiredNode(key), key); }
@@ -277,8 +277,10 @@ class ModelParser {
     auto matrix = [&](const char* iso, const char* pre, const Dimension& d) {
       Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
       const std::string p(pre);
-      const bool any_comp = r.Has(p + "xx") || r.Has(p + "yy") || r.Has(p + "xy") || r.Has(p + "yx");
-      if (r.Has(iso) && any_comp) r.Fail(iso, fmt::format("give '{}' or its components, not both", iso));
+      const bool any_comp =
+          r.Has(p + "xx") || r.Has(p + "yy") || r.Has(p + "xy") || r.Has(p + "yx");
+      if (r.Has(iso) && any_comp)
+        r.Fail(iso, fmt::format("give '{}' or its components, not both", iso));
       const double v = r.Quantity(iso, d, 0.0);
       m(0, 0) = r.Quantity(p + "xx", d, v);
       m(1, 1) = r.Quantity(p + "yy", d, v);
@@ -303,13 +305,15 @@ class ModelParser {
     BearingSpec bs = ParseBearing(b, resolve, true);
     if (!names->insert(bs.name).second) {
       const ConfigNode* n = b.Find("name");
-      throw InputError(n ? n->mark() : b.mark(), "bearing: name already used by a spring or bearing",
-                       "name", bs.name);
+      throw InputError(n ? n->mark() : b.mark(),
+                       "bearing: name already used by a spring or bearing", "name", bs.name);
     }
     if (bs.equivalent_pd) {
       const Actuator act(bs.actuator);
-      const EquivalentStiffness ex = EquivalentPdStiffness(act, bs.amplifier, bs.sensor_x, *bs.equivalent_pd);
-      const EquivalentStiffness ey = EquivalentPdStiffness(act, bs.amplifier, bs.sensor_y, *bs.equivalent_pd);
+      const EquivalentStiffness ex =
+          EquivalentPdStiffness(act, bs.amplifier, bs.sensor_x, *bs.equivalent_pd);
+      const EquivalentStiffness ey =
+          EquivalentPdStiffness(act, bs.amplifier, bs.sensor_y, *bs.equivalent_pd);
       const double ca = std::cos(bs.frame_angle), sa = std::sin(bs.frame_angle);
       Eigen::Matrix2d rot;
       rot << ca, -sa, sa, ca;  // bearing axes in model coordinates (columns)
@@ -415,8 +419,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (const ConfigNode* n = ar.Node("campbell")) {
     MapReader c(*n, "analyses.campbell");
     st.campbell.enabled = true;
-    st.campbell.speeds = ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(),
-                                   "analyses.campbell");
+    st.campbell.speeds =
+        ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(), "analyses.campbell");
     if (st.campbell.speeds.front() < 0) c.Fail("speeds", "speeds must not be negative");
     st.campbell.max_frequency_hz = c.Positive("max_frequency", dim::Frequency()) / (2 * kPi);
     st.campbell.mac_threshold = c.Quantity("mac_threshold", dim::None(), 0.5);
@@ -430,7 +434,9 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     if (const ConfigNode* h = c.Node("harmonics")) {
       for (const auto& item : RequireSeq(*h, "harmonics").items()) {
         const int v = ScalarInt(item, "harmonics");
-        if (v < 1) throw InputError(item.mark(), "harmonics must be positive integers", "harmonics", item.scalar());
+        if (v < 1)
+          throw InputError(item.mark(), "harmonics must be positive integers", "harmonics",
+                           item.scalar());
         st.critical_speeds.harmonics.push_back(v);
       }
     } else {
@@ -459,7 +465,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       throw InputError(springs.mark(), "analyses.ucs_map: list at least one spring", "springs");
     st.ucs.options.stiffness =
         ParseGrid(u.RequiredNode("stiffness"), "stiffness", dim::Stiffness(), "analyses.ucs_map");
-    if (st.ucs.options.stiffness.front() <= 0) u.Fail("stiffness", "stiffness values must be positive");
+    if (st.ucs.options.stiffness.front() <= 0)
+      u.Fail("stiffness", "stiffness values must be positive");
     st.ucs.options.critical_speeds = u.Int("critical_speeds", 4);
     if (st.ucs.options.critical_speeds < 1) u.Fail("critical_speeds", "must be at least 1");
     u.Finish();
@@ -472,7 +479,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                      "critical_speeds");
   }
   if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled)
-    throw InputError(an.mark(), "analyses: nothing to run (give modal, campbell or ucs_map)", "analyses");
+    throw InputError(an.mark(), "analyses: nothing to run (give modal, campbell or ucs_map)",
+                     "analyses");
   r.Finish();
   return st;
 }

@@ -98,8 +98,8 @@ TEST(AnalyticBeam, FreeFreeMeshConvergence) {
   // in the asymptotic range (10 -> 20 -> 40 elements).
   const double L = 1.0, d = 0.002;
   const double band = 2.0 * FreeFreeEulerBernoulliHz(3, L, d);
-  std::vector<double> ref =
-      DistinctFrequencies(SolveAtZero(RotorModel(UniformShaft(L, d, 320, MassModel::kConsistent)), band), 1e-2);
+  std::vector<double> ref = DistinctFrequencies(
+      SolveAtZero(RotorModel(UniformShaft(L, d, 320, MassModel::kConsistent)), band), 1e-2);
   ASSERT_GE(ref.size(), 4u);
   std::vector<std::vector<double>> err;
   for (int ne : {10, 20, 40}) {
@@ -195,7 +195,8 @@ TEST(AnalyticRotor, RigidDiskOnIsotropicSpringsWhirl) {
     const double wf = (Ip * W + disc) / (2 * Id), wb = (-Ip * W + disc) / (2 * Id);
     auto near = [&](double w, Whirl whirl) {
       for (const auto& md : r.modes)
-        if (std::abs(md.lambda.imag() / w - 1.0) < 1e-6 && (rpm == 0 || md.whirl == whirl)) return true;
+        if (std::abs(md.lambda.imag() / w - 1.0) < 1e-6 && (rpm == 0 || md.whirl == whirl))
+          return true;
       return false;
     };
     EXPECT_TRUE(near(wt, Whirl::kForward)) << rpm << " rpm translation fwd";
@@ -223,7 +224,12 @@ RotorModelSpec TestRotor(MassModel mm) {
   stator.mass_model = mm;
   stator.sections.push_back({0.8, 0.3, 0.25, 0, 8, 0.0, 0.0});
   spec.bodies = {shaft, stator};
-  spec.disks.push_back({6, 15.0, 0.08, 0.15, });
+  spec.disks.push_back({
+      6,
+      15.0,
+      0.08,
+      0.15,
+  });
   spec.disks.push_back({12, 8.0, 0.05, 0.09});
   SpringSpec b1, b2, mount;
   b1.name = "b1";
@@ -301,11 +307,13 @@ TEST(Critical, CampbellCrossingMatchesSynchronousProblem) {
   const Eigen::MatrixXd K = Eigen::MatrixXd(model.Restrict(model.K()));
   const Eigen::MatrixXd G = Eigen::MatrixXd(model.Restrict(model.G()));
   // K v = W^2 (M - jG) v  <=>  (M - jG) v = mu K v, mu = 1/W^2; K SPD here.
-  Eigen::MatrixXcd B = M.cast<std::complex<double>>() - std::complex<double>(0, 1) * G.cast<std::complex<double>>();
+  Eigen::MatrixXcd B =
+      M.cast<std::complex<double>>() - std::complex<double>(0, 1) * G.cast<std::complex<double>>();
   Eigen::LLT<Eigen::MatrixXd> llt(K);
   ASSERT_EQ(llt.info(), Eigen::Success);
   Eigen::MatrixXd Linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(K.rows(), K.cols()));
-  Eigen::MatrixXcd H = Linv.cast<std::complex<double>>() * B * Linv.transpose().cast<std::complex<double>>();
+  Eigen::MatrixXcd H =
+      Linv.cast<std::complex<double>>() * B * Linv.transpose().cast<std::complex<double>>();
   HermitianEigenResult he = HermitianEigen(H);
   ASSERT_EQ(he.info, 0);
   std::vector<double> exact;
@@ -316,8 +324,8 @@ TEST(Critical, CampbellCrossingMatchesSynchronousProblem) {
   for (size_t i = 0; i < cs.size(); ++i) {
     EXPECT_TRUE(cs[i].converged);
     EXPECT_NEAR(cs[i].speed / exact[i], 1.0, 1e-7)
-        << "critical speed " << i << " mode " << cs[i].mode << " " << ToString(cs[i].whirl) << " at "
-        << RadPerSecToRpm(cs[i].speed) << " rpm vs " << RadPerSecToRpm(exact[i]);
+        << "critical speed " << i << " mode " << cs[i].mode << " " << ToString(cs[i].whirl)
+        << " at " << RadPerSecToRpm(cs[i].speed) << " rpm vs " << RadPerSecToRpm(exact[i]);
   }
 }
 
@@ -361,7 +369,8 @@ TEST(OverFineMesh, LowModesAgreeWithCoarseMeshAndGeneralisedSolve) {
   // slender limit). The fine mesh must sit within the error estimate of the
   // 48-element mesh of the extrapolated value.
   auto coarse = [&](int ne) {
-    return DistinctFrequencies(SolveAtZero(RotorModel(make(ne, MassModel::kConsistent)), band), 1.0);
+    return DistinctFrequencies(SolveAtZero(RotorModel(make(ne, MassModel::kConsistent)), band),
+                               1.0);
   };
   std::vector<double> f12 = coarse(12), f24 = coarse(24), f48 = coarse(48);
   for (size_t i = 0; i < 4; ++i) {
@@ -370,7 +379,8 @@ TEST(OverFineMesh, LowModesAgreeWithCoarseMeshAndGeneralisedSolve) {
     const double extrapolated = f48[i] - (f24[i] - f48[i]) / (r - 1.0);
     const double estimate = std::abs(f48[i] - extrapolated);
     EXPECT_LT(std::abs(ff[i] - extrapolated), estimate)
-        << "mode " << i + 1 << ": fine " << ff[i] << " f48 " << f48[i] << " extrapolated " << extrapolated;
+        << "mode " << i + 1 << ": fine " << ff[i] << " f48 " << f48[i] << " extrapolated "
+        << extrapolated;
   }
 
   // At speed, with gyroscopics: lowest forward/backward modes of the fine

@@ -98,7 +98,8 @@ TEST(Flywheel137, TopologyMatchesPaper) {
   EXPECT_FALSE(st.model.bodies[2].spinning);
 
   // L192-193: 17,513 N/m (100 lb/in) to ground at stator nodes 2 and 70.
-  for (auto [name, node] : {std::pair<const char*, int>{"endplate_left", 2}, {"endplate_right", 70}}) {
+  for (auto [name, node] :
+       {std::pair<const char*, int>{"endplate_left", 2}, {"endplate_right", 70}}) {
     const SpringSpec& s = SpringNamed(st.model, name);
     EXPECT_EQ(s.node_i, node - 1);
     EXPECT_LT(s.node_j, 0);
@@ -117,8 +118,8 @@ TEST(Flywheel137, TopologyMatchesPaper) {
   // 17,977 lb/in = 3.148255e6 N/m (model header); the bearing file's gains were
   // rounded to 4 digits, so within 0.01 %. Damping (Kd/Kp)(Keff + Ks) = 133.6 N s/m.
   ASSERT_EQ(st.bearings.size(), 2u);
-  for (auto [name, ns, nr] : {std::tuple<const char*, int, int>{"brg_left", 16, 81},
-                              {"brg_right", 51, 113}}) {
+  for (auto [name, ns, nr] :
+       {std::tuple<const char*, int, int>{"brg_left", 16, 81}, {"brg_right", 51, 113}}) {
     const SpringSpec& s = SpringNamed(st.model, name);
     EXPECT_EQ(s.node_i, nr - 1);
     EXPECT_EQ(s.node_j, ns - 1);
@@ -147,7 +148,7 @@ TEST(Flywheel137, StiffGroundedRigidRotorModes) {
   // At 20,000 rpm the four rigid-rotor modes are backward conical, forward
   // cylindrical, backward cylindrical, forward conical (model header).
   const ModalResult r = solver.Solve(kSpeed20k);
-  ExpectSmallBackwardErrors(r);  // brief: backward error < 1e-10 for every reported mode
+  ExpectSmallBackwardErrors(r);   // brief: backward error < 1e-10 for every reported mode
   ASSERT_GE(r.modes.size(), 4u);  // L209-212: "the first four modes"
   // L209-212: rigid-rotor model 67, 124, 125, 274 Hz; the header claims within 0.05 Hz.
   const double paper[4] = {67.0, 124.0, 125.0, 274.0};

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/core/units.h"
@@ -17,14 +18,13 @@
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
-#include <functional>
-
 namespace {
 
 using namespace ambsynth;
 
 const Study& FlywheelStudy() {
-  static const Study st = LoadStudy(std::string(AMBSYNTH_SOURCE_DIR) + "/studies/flywheel137_openloop.yaml");
+  static const Study st =
+      LoadStudy(std::string(AMBSYNTH_SOURCE_DIR) + "/studies/flywheel137_openloop.yaml");
   return st;
 }
 

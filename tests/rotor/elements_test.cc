@@ -58,7 +58,8 @@ TEST_P(BeamElementTest, SymmetryDefinitenessAndRigidModes) {
   ra(5) = -L;
   EXPECT_LT((e.K * ra).norm(), 1e-10 * kmax);
   // Total translational mass: tx^T M tx = rho A L.
-  EXPECT_NEAR(tx.dot(e.M * tx), kSteel.density * s.Area() * L, 1e-12 * kSteel.density * s.Area() * L);
+  EXPECT_NEAR(tx.dot(e.M * tx), kSteel.density * s.Area() * L,
+              1e-12 * kSteel.density * s.Area() * L);
 }
 
 INSTANTIATE_TEST_SUITE_P(MassModels, BeamElementTest,

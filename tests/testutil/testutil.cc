@@ -11,7 +11,9 @@ namespace ambsynth::testing {
 
 namespace fs = std::filesystem;
 
-std::string SourcePath(const std::string& rel) { return std::string(AMBSYNTH_SOURCE_DIR) + "/" + rel; }
+std::string SourcePath(const std::string& rel) {
+  return std::string(AMBSYNTH_SOURCE_DIR) + "/" + rel;
+}
 
 TempDir::TempDir() {
   std::string tmpl = (fs::temp_directory_path() / "ambsynth-test-XXXXXX").string();
@@ -47,8 +49,8 @@ CliResult RunCli(const std::string& args) {
 ::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                         double tol) {
   if (a.rows() != b.rows() || a.cols() != b.cols())
-    return ::testing::AssertionFailure() << "size " << a.rows() << "x" << a.cols() << " vs "
-                                         << b.rows() << "x" << b.cols();
+    return ::testing::AssertionFailure()
+           << "size " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x" << b.cols();
   const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
   const double diff = (a - b).cwiseAbs().maxCoeff();
   if (diff <= tol * scale) return ::testing::AssertionSuccess();

@@ -33,9 +33,9 @@ struct CampbellOptions {
 };
 
 struct CampbellResult {
-  std::vector<ModalResult> points;     ///< one per speed
-  std::vector<std::vector<int>> ids;   ///< ids[s][k] = tracked id of points[s].modes[k]
-  int mode_count = 0;                  ///< number of distinct ids
+  std::vector<ModalResult> points;    ///< one per speed
+  std::vector<std::vector<int>> ids;  ///< ids[s][k] = tracked id of points[s].modes[k]
+  int mode_count = 0;                 ///< number of distinct ids
 };
 
 CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& options);

@@ -38,12 +38,11 @@
 // Campbell tracking starts from circular shapes.
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "ambsynth/rotor/rotor_model.h"
 
@@ -81,7 +80,7 @@ struct Mode {
 };
 
 struct ModalResult {
-  double speed = 0.0;  ///< rad/s
+  double speed = 0.0;       ///< rad/s
   std::vector<Mode> modes;  ///< ascending frequency
   double max_convergence_change = 0.0;
   double max_backward_error = 0.0;
@@ -111,8 +110,8 @@ class ModalSolver {
   /// Builds the basis for the model's K (or for `K_override`, full size, when
   /// given: the UCS map swaps bearing stiffnesses).
   ModalSolver(const RotorModel& model, const ModalOptions& options);
-  ModalSolver(const RotorModel& model, const ModalOptions& options,
-              const SparseMatrixD& K_full, const SparseMatrixD& C_full);
+  ModalSolver(const RotorModel& model, const ModalOptions& options, const SparseMatrixD& K_full,
+              const SparseMatrixD& C_full);
   ~ModalSolver();
 
   ModalResult Solve(double omega) const;
@@ -143,8 +142,8 @@ class ModalSolver {
   ModalOptions options_;
   SparseMatrixD Mf_, Kf_, Cf_, Gf_;  // free-DOF matrices
   double norm_M_ = 0, norm_K_ = 0, norm_C_ = 0, norm_G_ = 0;
-  Eigen::MatrixXd phi_;     // free x all basis modes
-  Eigen::VectorXd omega2_;  // all basis modes
+  Eigen::MatrixXd phi_;           // free x all basis modes
+  Eigen::VectorXd omega2_;        // all basis modes
   Eigen::MatrixXd Kr_, Cr_, Gr_;  // n x n (Kr = Lambda + projected skew part of K)
   double shift_ = 0.0;
   double mac_length_ = 1.0;

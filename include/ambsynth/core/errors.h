@@ -55,7 +55,7 @@ namespace internal {
 }  // namespace ambsynth
 
 /// Always-on internal check: throws InternalError with the expression and location.
-#define AMB_CHECK(cond, msg)                                                   \
-  do {                                                                         \
+#define AMB_CHECK(cond, msg)                                                          \
+  do {                                                                                \
     if (!(cond)) ::ambsynth::internal::CheckFailed(#cond, __FILE__, __LINE__, (msg)); \
   } while (false)

@@ -55,19 +55,19 @@ struct WindingSpec {
 };
 
 struct ActuatorSpec {
-  int turns = 0;                        ///< per pole-pair coil
-  double gap = 0.0;                     ///< m
-  double pole_area = 0.0;               ///< m^2, one pole face
-  double pole_angle = 0.0;              ///< rad, half-angle of a pole pair
-  double bias_current = 0.0;            ///< A
-  double iron_path_length = 0.0;        ///< m, per pole-pair loop; 0: ideal iron
+  int turns = 0;                            ///< per pole-pair coil
+  double gap = 0.0;                         ///< m
+  double pole_area = 0.0;                   ///< m^2, one pole face
+  double pole_angle = 0.0;                  ///< rad, half-angle of a pole pair
+  double bias_current = 0.0;                ///< A
+  double iron_path_length = 0.0;            ///< m, per pole-pair loop; 0: ideal iron
   double iron_relative_permeability = 0.0;  ///< required when iron_path_length > 0
   double saturation_flux_density = 0.0;     ///< T; 0: not given
-  double max_current = 0.0;             ///< A, coil rating; 0: not given
-  double max_control_current = 0.0;     ///< A; 0: not given
-  double current_density_limit = 6e6;   ///< A/m^2 (continuous, at bias)
-  double static_load = 0.0;             ///< N the study declares for this bearing
-  int axes = 2;                         ///< controlled axes (coils = 2 per axis)
+  double max_current = 0.0;                 ///< A, coil rating; 0: not given
+  double max_control_current = 0.0;         ///< A; 0: not given
+  double current_density_limit = 6e6;       ///< A/m^2 (continuous, at bias)
+  double static_load = 0.0;                 ///< N the study declares for this bearing
+  int axes = 2;                             ///< controlled axes (coils = 2 per axis)
   WindingSpec winding;
 };
 
@@ -85,20 +85,20 @@ class Actuator {
   explicit Actuator(ActuatorSpec spec);
 
   const ActuatorSpec& spec() const { return spec_; }
-  double k() const { return k_; }                      ///< N m^2 / A^2
-  double effective_gap() const { return ge_; }         ///< m
-  double Ki() const;                                   ///< N/A
-  double Ks() const;                                   ///< N/m, destabilising (> 0)
-  double Inductance() const;                           ///< H, one coil
-  double Resistance() const;                           ///< ohm, one coil
-  double ElectricalBandwidthHz() const;                ///< R / (2 pi L)
-  double BiasFlux() const;                             ///< T
-  double LoadCapacity() const;                         ///< N; NaN without Bsat
-  double SlewRate(double max_voltage) const;           ///< N/s
-  double CopperLossAtBias() const;                     ///< W, all coils
-  double WireArea() const;                             ///< m^2; NaN without wire
-  double CurrentDensityAtBias() const;                 ///< A/m^2; NaN without wire
-  double SlotArea() const;                             ///< m^2 per coil; NaN without wire/fill
+  double k() const { return k_; }                           ///< N m^2 / A^2
+  double effective_gap() const { return ge_; }              ///< m
+  double Ki() const;                                        ///< N/A
+  double Ks() const;                                        ///< N/m, destabilising (> 0)
+  double Inductance() const;                                ///< H, one coil
+  double Resistance() const;                                ///< ohm, one coil
+  double ElectricalBandwidthHz() const;                     ///< R / (2 pi L)
+  double BiasFlux() const;                                  ///< T
+  double LoadCapacity() const;                              ///< N; NaN without Bsat
+  double SlewRate(double max_voltage) const;                ///< N/s
+  double CopperLossAtBias() const;                          ///< W, all coils
+  double WireArea() const;                                  ///< m^2; NaN without wire
+  double CurrentDensityAtBias() const;                      ///< A/m^2; NaN without wire
+  double SlotArea() const;                                  ///< m^2 per coil; NaN without wire/fill
   double BackEmfCoefficient() const { return 0.5 * Ki(); }  ///< V s/m per coil
 
   /// Force of one magnet (N, towards it) at displacement x towards it, current i.

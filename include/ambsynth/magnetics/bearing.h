@@ -35,11 +35,11 @@
 namespace ambsynth {
 
 struct AmplifierSpec {
-  double gain = 0.0;           ///< A/V, command to control current
-  double bandwidth_hz = 0.0;   ///< closed current-loop bandwidth (Hz); or
-  double loop_gain = 0.0;      ///< V/A, current-loop proportional gain
-  double max_voltage = 0.0;    ///< V, supply; 0: not given
-  double max_current = 0.0;    ///< A, amplifier output limit; 0: not given
+  double gain = 0.0;          ///< A/V, command to control current
+  double bandwidth_hz = 0.0;  ///< closed current-loop bandwidth (Hz); or
+  double loop_gain = 0.0;     ///< V/A, current-loop proportional gain
+  double max_voltage = 0.0;   ///< V, supply; 0: not given
+  double max_current = 0.0;   ///< A, amplifier output limit; 0: not given
 };
 
 /// Amplifier acting on a given coil (its R and L). With the PI zero on the coil
@@ -50,9 +50,9 @@ class Amplifier {
   Amplifier(const AmplifierSpec& spec, double coil_resistance, double coil_inductance);
   const AmplifierSpec& spec() const { return spec_; }
   double gain() const { return spec_.gain; }
-  double BandwidthHz() const;     ///< closed current-loop bandwidth
-  double LoopGain() const;        ///< V/A
-  double CornerRadPerSec() const; ///< w_c = loop_gain / L
+  double BandwidthHz() const;      ///< closed current-loop bandwidth
+  double LoopGain() const;         ///< V/A
+  double CornerRadPerSec() const;  ///< w_c = loop_gain / L
   /// Highest frequency (Hz) at which a sinusoidal control current of the given
   /// amplitude (A) fits under max_voltage: |R + j w L| ic <= Vmax (back-EMF
   /// ignored). 0 when no max_voltage is given or even DC does not fit.
@@ -78,8 +78,8 @@ struct EquivalentPd {
 
 struct BearingSpec {
   std::string name;
-  int rotor_node = -1;   ///< 0-based
-  int stator_node = -1;  ///< 0-based; -1: reacts on ground
+  int rotor_node = -1;       ///< 0-based
+  int stator_node = -1;      ///< 0-based; -1: reacts on ground
   double frame_angle = 0.0;  ///< rad
   ActuatorSpec actuator;
   AmplifierSpec amplifier;

@@ -36,8 +36,8 @@ struct TubeSection {
   double outer_diameter = 0.0;  ///< m, > 0
   double inner_diameter = 0.0;  ///< m, 0 for solid, < outer_diameter
 
-  double Area() const;           ///< m^2
-  double SecondMoment() const;   ///< m^4, diametral I (Ip = 2 I)
+  double Area() const;          ///< m^2
+  double SecondMoment() const;  ///< m^4, diametral I (Ip = 2 I)
   /// Cowper's shear coefficient of a hollow circle for Poisson ratio nu.
   double CowperShearCoefficient(double nu) const;
 };

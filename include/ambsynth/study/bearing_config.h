@@ -51,6 +51,7 @@ struct ActuatorFile {
   ActuatorSpec actuator;
   std::optional<BearingSpec> bearing;  ///< when the file is a bearing
 };
-ActuatorFile LoadActuatorFile(const std::string& path, const std::vector<std::string>& overrides = {});
+ActuatorFile LoadActuatorFile(const std::string& path,
+                              const std::vector<std::string>& overrides = {});
 
 }  // namespace ambsynth

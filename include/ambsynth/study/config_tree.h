@@ -91,7 +91,8 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
 /// Edit distance used for "did you mean" hints.
 int EditDistance(const std::string& a, const std::string& b);
 
-/// The closest candidate within a small edit distance, or "".
+/// The closest candidate within a small edit distance, else the only candidate
+/// that starts with `word` (a truncated key, 4+ characters), or "".
 std::string ClosestMatch(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace ambsynth

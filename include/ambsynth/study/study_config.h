@@ -92,6 +92,7 @@ Study LoadStudy(const std::string& path, const std::vector<std::string>& overrid
 
 /// The rotor-model part alone (used by ParseStudy and by component tests);
 /// the model's magnetic bearings go to `bearings` when given.
-RotorModelSpec ParseRotorModel(const ConfigNode& node, std::vector<BearingSpec>* bearings = nullptr);
+RotorModelSpec ParseRotorModel(const ConfigNode& node,
+                               std::vector<BearingSpec>* bearings = nullptr);
 
 }  // namespace ambsynth
