@@ -99,7 +99,9 @@ void ExpectError(const std::string& err, const std::string& file, const BearingC
   EXPECT_NE(err.find(": error: "), std::string::npos) << err;
   EXPECT_NE(err.find(c.message), std::string::npos) << "message '" << c.message << "' in: " << err;
   EXPECT_NE(err.find("key '" + c.key + "'"), std::string::npos) << err;
-  if (!c.value.empty()) EXPECT_NE(err.find("value '" + c.value + "'"), std::string::npos) << err;
+  if (!c.value.empty()) {
+    EXPECT_NE(err.find("value '" + c.value + "'"), std::string::npos) << err;
+  }
 }
 
 class BadBearing : public ::testing::TestWithParam<BearingCase> {};
