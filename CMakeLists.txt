@@ -42,6 +42,8 @@ file(GLOB_RECURSE AMBSYNTH_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/linalg/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/rotor/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/magnetics/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/system/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc)

@@ -93,6 +93,16 @@
 #    modes (1125 Hz bounce, 1384 Hz rocking on the mounts) lie above the 549 Hz
 #    first bending mode, so no mode falls between the 148.6 Hz and 549 Hz modes at
 #    0 rpm (L371-377), and above 274 Hz in the rigid check.
+#  - Damping (not given by the paper, whose model has "damping-gyroscopic
+#    matrices", L583-586): the non-spinning stator and housing carry
+#    stiffness-proportional structural damping of 0.5 % at their first bending
+#    mode (549 Hz) and first mode (1125 Hz); the end-plate mounts 50 N s/m each
+#    (about 2 % on the 5.7 Hz assembly tilt). Without them those modes are
+#    undamped, and the closed loop's slight phase lag at low frequency (the
+#    integrator) and the tracking notches sweeping through them turn them
+#    marginally unstable (studies/flywheel_baseline.yaml). The spinning rotor
+#    has none: its internal damping would need the rotating-frame circulatory
+#    term.
 #  - Total mass 90 kg. The mesh (5-10 mm elements on 79-420 mm tubes) is set by the
 #    paper's node numbers; ambsynth warns about short elements, which is expected.
 name: flywheel137
@@ -104,6 +114,7 @@ bodies:
   - name: stator
     spinning: false
     mass: lumped
+    damping: {ratio: 0.5 %, at: 549 Hz}  # structural damping (assumption, see header)
     z0: 0 m
     sections:
       - {length: 10 mm, outer_diameter: 78.9 mm, inner_diameter: 48.9 mm, material: steel, elements: 1}    # nodes 1-2
@@ -126,6 +137,7 @@ bodies:
   - name: housing
     spinning: false
     mass: lumped
+    damping: {ratio: 0.5 %, at: 1125 Hz}  # structural damping (assumption, see header)
     z0: 0 m
     sections:
       - {length: 490 mm, outer_diameter: 420 mm, inner_diameter: 408 mm, material: steel, elements: 10}
@@ -136,8 +148,8 @@ disks:
   - {node: 51, material: steel, outer_diameter: 212 mm, inner_diameter: 78.9 mm, width: 30 mm}    # AMB stator
   - {node: 33, material: steel, outer_diameter: 212 mm, inner_diameter: 78.9 mm, width: 60 mm}    # motor-generator stator
 springs:
-  - {name: endplate_left, node: 2, to: ground, k: 100 lbf/in}
-  - {name: endplate_right, node: 70, to: ground, k: 100 lbf/in}
+  - {name: endplate_left, node: 2, to: ground, k: 100 lbf/in, c: 50 N*s/m}
+  - {name: endplate_right, node: 70, to: ground, k: 100 lbf/in, c: 50 N*s/m}
   - {name: motor_generator, node: 33, to: 98, k: -5000 lbf/in}
   - {name: housing_mount_left, node: 127, to: ground, k: 1e9 N/m}
   - {name: housing_mount_right, node: 137, to: ground, k: 1e9 N/m}

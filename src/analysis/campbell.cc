@@ -29,6 +29,13 @@ std::vector<int> Pair(const std::vector<Mode>& prev, const std::vector<Mode>& cu
   std::vector<std::tuple<double, int, int>> cand;
   for (size_t i = 0; i < prev.size(); ++i)
     for (size_t j = 0; j < cur.size(); ++j) {
+      if (prev[i].label != "structure" || cur[j].label != "structure") {
+        if (prev[i].label != cur[j].label) continue;
+        const double w1 = std::abs(prev[i].lambda), w2 = std::abs(cur[j].lambda);
+        const double jump = std::abs(w1 - w2) / std::max({w1, w2, 1e-300});
+        if (jump < 0.1) cand.emplace_back(1.0 - jump, static_cast<int>(i), static_cast<int>(j));
+        continue;
+      }
       if (!WhirlCompatible(prev[i].whirl, cur[j].whirl)) continue;
       const double mac = Mac(prev[i].shape, cur[j].shape, mac_length);
       if (mac < threshold) continue;
@@ -54,16 +61,22 @@ std::vector<int> Pair(const std::vector<Mode>& prev, const std::vector<Mode>& cu
 }  // namespace
 
 CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& options) {
+  std::vector<ModalResult> points;
+  for (double w : options.speeds) points.push_back(solver.Solve(w));
+  return TrackModes(std::move(points), options.mac_threshold, solver.mac_length());
+}
+
+CampbellResult TrackModes(std::vector<ModalResult> points, double mac_threshold, double mac_length) {
   CampbellResult r;
-  for (size_t s = 0; s < options.speeds.size(); ++s) {
-    r.points.push_back(solver.Solve(options.speeds[s]));
+  for (size_t s = 0; s < points.size(); ++s) {
+    r.points.push_back(std::move(points[s]));
     const auto& modes = r.points.back().modes;
     std::vector<int> ids(modes.size(), -1);
     if (s == 0) {
       for (size_t k = 0; k < modes.size(); ++k) ids[k] = r.mode_count++;
     } else {
       std::vector<int> match =
-          Pair(r.points[s - 1].modes, modes, options.mac_threshold, solver.mac_length());
+          Pair(r.points[s - 1].modes, modes, mac_threshold, mac_length);
       for (size_t k = 0; k < modes.size(); ++k)
         ids[k] = match[k] >= 0 ? r.ids[s - 1][match[k]] : r.mode_count++;
     }

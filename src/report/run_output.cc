@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "ambsynth/core/units.h"
@@ -56,6 +57,18 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
     if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
+    if (study.closed_loop.enabled) {
+      std::vector<std::pair<const CampbellResult*, std::string>> parts;
+      if (study.campbell.enabled) parts.emplace_back(&res.campbell, "open");
+      parts.emplace_back(&res.closed_campbell, "closed");
+      WriteCampbellCsv((stage / "campbell.csv").string(), parts);
+      WriteStabilityCsv((stage / "stability.csv").string(), res.closed_loop_speeds, res.stability);
+    }
+    if (study.sensitivity.enabled) {
+      WriteAxisResponseCsv((stage / "sensitivity.csv").string(), res.sensitivity);
+      WriteSensitivityPeaksCsv((stage / "sensitivity_peaks.csv").string(), res.sensitivity_peaks);
+      WriteAxisResponseCsv((stage / "bode_controller.csv").string(), res.controller_bode);
+    }
 
     nlohmann::json j;
     j["study"] = study.name;
@@ -90,6 +103,38 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       bearings[b.name] = jb;
     }
     if (!study.bearings.empty()) j["bearings"] = bearings;
+    if (study.closed_loop.enabled) {
+      bool stable = true;
+      double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmax = zmin;
+      for (const auto& st : res.stability) {
+        stable = stable && st.stable;
+        zmin = std::min(zmin, st.min_damping_ratio);
+        amax = std::max(amax, st.spectral_abscissa);
+        fmax = std::min(fmax, st.max_stable_freq_hz);
+      }
+      j["stability"] = {{"stable", stable},
+                        {"min_damping_ratio", zmin},
+                        {"spectral_abscissa_max_per_s", amax},
+                        {"max_stable_freq_hz", fmax},
+                        {"band_hz", res.closed_loop_band_hz}};
+      j["closed_loop"] = {{"states", res.closed_loop_states},
+                          {"reduced_states", res.closed_loop_reduced_states},
+                          {"retained_modes", res.closed_loop_modes},
+                          {"check_modes", res.closed_loop_check_modes},
+                          {"max_convergence_change", res.closed_loop_convergence},
+                          {"max_backward_error", res.closed_loop_backward_error}};
+      j["model"]["states"] = res.closed_loop_states;
+    }
+    if (study.sensitivity.enabled) {
+      double peak = 0.0;
+      std::string worst = "A";
+      for (const auto& p : res.sensitivity_peaks) {
+        peak = std::max(peak, p.peak);
+        worst = std::max(worst, p.zone);
+      }
+      j["sensitivity"] = {{"peak_max", peak}, {"zone_worst", worst},
+                          {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)}};
+    }
     j["analyses"] = res.analyses;
     j["numerics"] = {{"retained_modes", res.retained_modes},
                      {"check_modes", res.check_modes},

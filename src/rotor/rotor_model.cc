@@ -97,6 +97,7 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
       scatter(im.M, &tm);
       scatter(im.K, &tk);
       if (im.C.size() > 0) scatter(im.C, &tc);
+      if (body.stiffness_damping > 0) scatter(body.stiffness_damping * im.K, &tc);
       if (im.G.size() > 0 && body.spinning) scatter(im.G, &tg);
       continue;
     }
@@ -124,6 +125,8 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
           for (int c = 0; c < 8; ++c) {
             if (em.M(r, c) != 0.0) tm.emplace_back(base + r, base + c, em.M(r, c));
             if (em.K(r, c) != 0.0) tk.emplace_back(base + r, base + c, em.K(r, c));
+            if (body.stiffness_damping > 0 && em.K(r, c) != 0.0)
+              tc.emplace_back(base + r, base + c, body.stiffness_damping * em.K(r, c));
             if (body.spinning && em.G(r, c) != 0.0) tg.emplace_back(base + r, base + c, em.G(r, c));
           }
       }

@@ -11,6 +11,7 @@
 
 #include "ambsynth/rotor/matrix_import.h"
 #include "ambsynth/study/bearing_config.h"
+#include "ambsynth/study/controller_config.h"
 #include "ambsynth/study/config_reader.h"
 
 namespace ambsynth {
@@ -139,6 +140,18 @@ class ModelParser {
                           ? MassModel::kLumped
                           : MassModel::kConsistent;
     body.z0 = r.Quantity("z0", dim::Length(), 0.0);
+    if (const ConfigNode* dn = r.Node("damping")) {
+      MapReader dr(*dn, what + ".damping");
+      const double zeta = dr.Quantity("ratio", dim::None());
+      const double at = dr.Quantity("at", dim::Frequency());
+      dr.Finish();
+      if (!(zeta > 0 && zeta < 1)) dr.Fail("ratio", "must lie in (0, 1)");
+      if (!(at > 0)) dr.Fail("at", "must be positive");
+      if (body.spinning)
+        r.Fail("damping", "structural damping of a spinning body acts in the rotating frame; ambsynth "
+                          "supports it on non-spinning bodies only");
+      body.stiffness_damping = 2.0 * zeta / at;
+    }
     const ConfigNode* sections = r.Node("sections");
     const ConfigNode* imp = r.Node("import");
     if (sections && imp) r.Fail("import", "a body has either sections or import, not both");
@@ -471,15 +484,62 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     if (st.ucs.options.critical_speeds < 1) u.Fail("critical_speeds", "must be at least 1");
     u.Finish();
   }
+  if (const ConfigNode* n = ar.Node("closed_loop")) {
+    MapReader c(*n, "analyses.closed_loop");
+    st.closed_loop.enabled = true;
+    st.closed_loop.speeds =
+        ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(), "analyses.closed_loop");
+    if (st.closed_loop.speeds.front() < 0) c.Fail("speeds", "speeds must not be negative");
+    if (c.Has("band")) {
+      st.closed_loop.band_hz = c.Quantity("band", dim::Frequency()) / (2 * kPi);
+      if (!(st.closed_loop.band_hz > 0)) c.Fail("band", "must be positive");
+    }
+    st.closed_loop.mac_threshold = c.Quantity("mac_threshold", dim::None(), 0.5);
+    if (!(st.closed_loop.mac_threshold > 0 && st.closed_loop.mac_threshold < 1))
+      c.Fail("mac_threshold", "must lie in (0, 1)");
+    c.Finish();
+  }
+  if (const ConfigNode* n = ar.Node("sensitivity")) {
+    MapReader c(*n, "analyses.sensitivity");
+    st.sensitivity.enabled = true;
+    if (c.Has("speed")) {
+      st.sensitivity.speed = c.Quantity("speed", dim::Frequency());
+      if (st.sensitivity.speed < 0) c.Fail("speed", "must not be negative");
+    }
+    if (const ConfigNode* f = c.Node("frequencies")) {
+      st.sensitivity.frequencies = ParseGrid(*f, "frequencies", dim::Frequency(), "analyses.sensitivity");
+      if (!(st.sensitivity.frequencies.front() > 0)) c.Fail("frequencies", "frequencies must be positive");
+    }
+    c.Finish();
+  }
   ar.Finish();
+  if (const ConfigNode* n = r.Node("controllers")) {
+    st.controllers = ParseControllers(*n, st.bearings);
+  }
+  for (const char* key : {"closed_loop", "sensitivity"}) {
+    if (an.Find(key) && st.controllers.empty()) {
+      const SourceMark* km = an.KeyMark(key);
+      throw InputError(km ? *km : an.mark(), fmt::format("analyses.{} needs `controllers` (and model bearings)", key),
+                       key);
+    }
+  }
+  if (st.sensitivity.enabled && st.sensitivity.speed < 0)
+    st.sensitivity.speed = st.closed_loop.enabled ? st.closed_loop.speeds.back() : 0.0;
+  if (st.sensitivity.enabled && st.sensitivity.frequencies.empty()) {
+    // Default: 1 Hz to 2x the stability band, 400 log-spaced points.
+    double top = 2.0 * (st.closed_loop.band_hz > 0 ? st.closed_loop.band_hz : 2200.0);
+    for (int i = 0; i < 400; ++i) st.sensitivity.frequencies.push_back(2 * kPi * std::pow(top, i / 399.0));
+  }
   if (st.critical_speeds.enabled && !st.campbell.enabled) {
     const SourceMark* km = an.KeyMark("critical_speeds");
     throw InputError(km ? *km : an.mark(),
                      "analyses.critical_speeds needs analyses.campbell (its speed range)",
                      "critical_speeds");
   }
-  if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled)
-    throw InputError(an.mark(), "analyses: nothing to run (give modal, campbell or ucs_map)",
+  if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled && !st.closed_loop.enabled &&
+      !st.sensitivity.enabled)
+    throw InputError(an.mark(),
+                     "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop or sensitivity)",
                      "analyses");
   r.Finish();
   return st;

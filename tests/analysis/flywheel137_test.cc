@@ -212,17 +212,17 @@ TEST_F(Flywheel137OpenLoop, RigidBodyAndFirstBendingModes) {
   ASSERT_EQ(r0.modes.size(), 10u);
   // Representative-model golden values: assembly translation and tilt on the
   // end-plate springs, rotor-vs-stator cylindrical mode.
-  EXPECT_NEAR(r0.modes[0].freq_hz, 3.844, 1e-3);
-  EXPECT_NEAR(r0.modes[2].freq_hz, 5.680, 1e-3);
+  EXPECT_NEAR(r0.modes[0].freq_hz, 3.841, 1e-3);
+  EXPECT_NEAR(r0.modes[2].freq_hz, 5.673, 1e-3);
   EXPECT_NEAR(r0.modes[4].freq_hz, 131.106, 1e-3);
   // L353-354: highest rigid-body mode (conical) 933.9 rad/s = 148.6 Hz; the header
   // claims within 0.05 Hz. Representative-model golden value 148.591 Hz.
   EXPECT_NEAR(r0.modes[6].freq_hz, 148.6, 0.05);
   EXPECT_NEAR(r0.modes[7].freq_hz, 148.591, 1e-3);
   // L354-355: first bending mode 3450.5 rad/s = 549.16 Hz; the header claims within
-  // 0.2 Hz. Representative-model golden value 549.261 Hz.
+  // 0.2 Hz. Representative-model golden value 549.253 Hz (damped: 0.5 % structural damping).
   EXPECT_NEAR(r0.modes[8].freq_hz, 549.16, 0.2);
-  EXPECT_NEAR(r0.modes[8].freq_hz, 549.261, 1e-3);
+  EXPECT_NEAR(r0.modes[8].freq_hz, 549.253, 1e-3);
   // It is the stator's bending: the stator carries nearly all of its motion.
   double stator = 0, total = 0;
   for (int n = 0; n < model_->nodes(); ++n) {
@@ -296,8 +296,8 @@ TEST_F(Flywheel137OpenLoop, CriticalSpeeds) {
   // forward 231, 355, 8005, 13568; backward 231, 328, 7000, 8176.
   ASSERT_EQ(fwd.size(), 4u);
   ASSERT_EQ(bwd.size(), 4u);
-  const double gf[4] = {230.64, 355.21, 8004.37, 13567.82};
-  const double gb[4] = {230.61, 328.01, 6999.36, 8175.33};
+  const double gf[4] = {230.50, 354.75, 8004.37, 13567.74};
+  const double gb[4] = {230.47, 327.58, 6999.30, 8175.33};
   for (int k = 0; k < 4; ++k) {
     EXPECT_NEAR(fwd[k], gf[k], 0.05) << k;
     EXPECT_NEAR(bwd[k], gb[k], 0.05) << k;

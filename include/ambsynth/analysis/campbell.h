@@ -40,6 +40,12 @@ struct CampbellResult {
 
 CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& options);
 
+/// Tracking alone, on modal results at ascending speeds (also used by the
+/// closed loop). Structural modes pair by MAC as above; modes labelled other
+/// than "structure" (controller, sensor, current-loop modes) pair with modes
+/// of the same label by nearest frequency (within 10 %).
+CampbellResult TrackModes(std::vector<ModalResult> points, double mac_threshold, double mac_length);
+
 struct CriticalSpeed {
   int harmonic = 1;
   int mode = 0;          ///< tracked id

@@ -77,6 +77,12 @@ struct Mode {
   bool refined = false;
   /// |lambda(n modes) - lambda(check modes)| / |lambda|; NaN if not matched.
   double convergence_change = 0.0;
+  /// "structure" for structural modes; for closed-loop modes dominated by
+  /// non-structural states, the block that participates most (e.g.
+  /// "brg_left.x.controller", "brg_left.x.current", "brg_left.x.sensor").
+  std::string label = "structure";
+  /// Share of the structural states in the mode (participation factors, 0-1).
+  double structure_participation = 1.0;
 };
 
 struct ModalResult {

@@ -12,13 +12,15 @@ namespace ambsynth {
 
 struct GeneralEigenResult {
   Eigen::VectorXcd values;
-  Eigen::MatrixXcd vectors;  ///< right eigenvectors, columns, unit 2-norm
-  int info = 0;              ///< LAPACK info; nonzero means failure
+  Eigen::MatrixXcd vectors;       ///< right eigenvectors, columns, unit 2-norm
+  Eigen::MatrixXcd left_vectors;  ///< left eigenvectors u^H A = lambda u^H (when asked)
+  int info = 0;                   ///< LAPACK info; nonzero means failure
 };
 
-/// Eigenvalues and right eigenvectors of a real nonsymmetric matrix
-/// (dgeevx, balanc = 'B').
-GeneralEigenResult GeneralEigen(const Eigen::MatrixXd& A, bool want_vectors = true);
+/// Eigenvalues and right (and optionally left) eigenvectors of a real
+/// nonsymmetric matrix (dgeevx, balanc = 'B').
+GeneralEigenResult GeneralEigen(const Eigen::MatrixXd& A, bool want_vectors = true,
+                                bool want_left = false);
 
 struct SymmetricEigenResult {
   Eigen::VectorXd values;   ///< ascending

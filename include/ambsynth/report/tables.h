@@ -5,9 +5,12 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
+#include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/analysis/frequency_response.h"
 #include "ambsynth/analysis/modal.h"
 
 namespace ambsynth {
@@ -20,9 +23,20 @@ void WriteModesCsv(const std::string& path, const std::vector<ModalResult>& resu
 void WriteModeShapesCsv(const std::string& path, const std::vector<ModalResult>& results,
                         const RotorModel& model);
 
-/// campbell.csv: modes.csv's first eight columns (mode = tracked id) + loop
+/// campbell.csv: modes.csv's first eight columns (mode = tracked id) + loop + label
 void WriteCampbellCsv(const std::string& path, const CampbellResult& campbell,
                       const std::string& loop);
+/// The same with several parts (open and closed loop) in one file.
+void WriteCampbellCsv(const std::string& path,
+                      const std::vector<std::pair<const CampbellResult*, std::string>>& parts);
+/// stability.csv: speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,
+///                max_stable_freq_hz,stable
+void WriteStabilityCsv(const std::string& path, const std::vector<double>& speeds,
+                       const std::vector<StabilityMetrics>& stability);
+/// sensitivity.csv / bode_controller.csv: bearing,axis,freq_hz,magnitude,phase_deg
+void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
+/// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone
+void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks);
 
 /// critical_speeds.csv: harmonic,mode,speed_rpm,freq_hz,whirl
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs);

@@ -70,6 +70,11 @@ struct BodySpec {
   double z0 = 0.0;  ///< m, position of the first node
   std::vector<SectionSpec> sections;
   std::optional<ImportedMatrices> imported;
+  /// Stiffness-proportional structural damping C = beta K of the body's own
+  /// elements (s), e.g. beta = 2 zeta / omega for a damping ratio zeta at omega.
+  /// Non-spinning bodies only: internal damping of a spinning body acts in the
+  /// rotating frame and needs its circulatory term, which ambsynth does not model.
+  double stiffness_damping = 0.0;
 
   int NodeCount() const;
 };

@@ -7,6 +7,7 @@
 //     name
 //     materials: [{name, E, nu | G, density}]
 //     bodies:    [{name, spinning, mass: consistent|lumped, z0,
+//                  damping: {ratio, at} (non-spinning: C = (2 ratio / at) K),
 //                  sections: [{length, outer_diameter, inner_diameter, material,
 //                              elements, shear_coefficient, added_mass_per_length}]
 //                  | import: {M, K, C, G, dof_map}}]
@@ -24,6 +25,9 @@
 //     campbell:        {speeds, max_frequency, mac_threshold}
 //     critical_speeds: {harmonics: [1, 2, ...]}
 //     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
+//     closed_loop:     {speeds: GRID, band, mac_threshold}   (needs `controllers`)
+//     sensitivity:     {speed, frequencies: GRID}            (needs `controllers`)
+//   controllers: [...]  one chain per bearing axis, see study/controller_config.h
 //   A speed or stiffness GRID is a list of values or {from, to, points, scale: linear | log}.
 //
 // Node numbers are global and 1-based, body after body in the order listed.
@@ -34,6 +38,7 @@
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
+#include "ambsynth/control/controller.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/config_tree.h"
@@ -64,6 +69,19 @@ struct UcsSpec {
   UcsOptions options;
 };
 
+struct ClosedLoopAnalysisSpec {
+  bool enabled = false;
+  std::vector<double> speeds;  ///< rad/s
+  double band_hz = 0.0;        ///< stability band; 0: default
+  double mac_threshold = 0.5;
+};
+
+struct SensitivitySpec {
+  bool enabled = false;
+  double speed = -1.0;               ///< rad/s; < 0: top of the closed-loop speed range (or 0)
+  std::vector<double> frequencies;   ///< rad/s
+};
+
 struct NumericsSpec {
   int modes = 0;
   int check_modes = 0;
@@ -82,6 +100,9 @@ struct Study {
   CampbellSpec campbell;
   CriticalSpeedsSpec critical_speeds;
   UcsSpec ucs;
+  std::vector<ControllerSpec> controllers;  ///< per bearing axis (when `controllers` is given)
+  ClosedLoopAnalysisSpec closed_loop;
+  SensitivitySpec sensitivity;
 };
 
 /// Builds the typed study from a merged tree (after overrides).

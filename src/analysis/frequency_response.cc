@@ -1,0 +1,73 @@
+#include "ambsynth/analysis/frequency_response.h"
+
+#include <cmath>
+
+namespace ambsynth {
+
+namespace {
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+}
+
+std::string IsoZone(double peak) {
+  if (peak < 3.0) return "A";
+  if (peak < 4.0) return "B";
+  if (peak < 5.0) return "C";
+  return "D";
+}
+
+std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w) {
+  const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega));
+  std::vector<int> in, out;
+  std::vector<AxisResponse> res;
+  for (const auto& b : def.bearings)
+    for (const char* a : {"x", "y"}) {
+      const std::string p = b.name + "." + a;
+      in.push_back(FindSignal(d.inputs, "inject." + p));
+      out.push_back(FindSignal(d.outputs, "ctrl_in." + p));
+      AxisResponse r;
+      r.bearing = b.name;
+      r.axis = a;
+      for (double wk : w) r.freq_hz.push_back(wk / kTwoPi);
+      res.push_back(r);
+    }
+  const auto h = FrequencyResponse(d, w, in, out);
+  for (size_t k = 0; k < w.size(); ++k)
+    for (size_t j = 0; j < res.size(); ++j) res[j].value.push_back(h[k](j, j));
+  return res;
+}
+
+std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s) {
+  std::vector<SensitivityPeak> out;
+  for (const auto& r : s) {
+    SensitivityPeak p;
+    p.bearing = r.bearing;
+    p.axis = r.axis;
+    for (size_t k = 0; k < r.value.size(); ++k)
+      if (std::abs(r.value[k]) > p.peak) {
+        p.peak = std::abs(r.value[k]);
+        p.freq_hz = r.freq_hz[k];
+      }
+    p.peak_db = 20.0 * std::log10(p.peak);
+    p.zone = IsoZone(p.peak);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w) {
+  std::vector<AxisResponse> res;
+  for (size_t b = 0; b < def.bearings.size(); ++b)
+    for (int a = 0; a < 2; ++a) {
+      AxisResponse r;
+      r.bearing = def.bearings[b].name;
+      r.axis = a == 0 ? "x" : "y";
+      for (double wk : w) {
+        r.freq_hz.push_back(wk / kTwoPi);
+        r.value.push_back(-ControllerTf(def.controllers[2 * b + a], omega, {0.0, wk}));
+      }
+      res.push_back(r);
+    }
+  return res;
+}
+
+}  // namespace ambsynth

@@ -1,0 +1,191 @@
+#include "ambsynth/study/controller_config.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+
+#include "ambsynth/study/config_reader.h"
+
+namespace ambsynth {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+
+[[noreturn]] void Rethrow(const std::invalid_argument& e, const ConfigNode& chain) {
+  const std::string msg = e.what();
+  const size_t colon = msg.find(": ");
+  const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
+  const std::string why = colon == std::string::npos ? msg : msg.substr(colon + 2);
+  // Search the chain mapping and its blocks for the field.
+  std::function<const ConfigNode*(const ConfigNode&)> find = [&](const ConfigNode& n) -> const ConfigNode* {
+    if (n.IsMap()) {
+      if (const ConfigNode* v = n.Find(field)) return v;
+      for (const auto& [k, v] : n.entries())
+        if (const ConfigNode* f = find(v)) return f;
+    } else if (n.IsSeq()) {
+      for (const auto& v : n.items())
+        if (const ConfigNode* f = find(v)) return f;
+    }
+    return nullptr;
+  };
+  if (const ConfigNode* v = find(chain))
+    throw InputError(v->mark(), fmt::format("controller: {} {}", field, why), field, v->Describe());
+  throw InputError(chain.mark(), fmt::format("controller: {} {}", field, why), field);
+}
+
+ControllerSpec ParseChain(MapReader& r) {
+  ControllerSpec c;
+  c.kp = r.Quantity("kp", dim::None(), 0.0);
+  c.kd = r.Quantity("kd", dim::Time(), 0.0);
+  if (r.Has("cutoff") && (r.Has("tau_p") || r.Has("tau_d")))
+    r.Fail("cutoff", "give 'cutoff' or the time constants tau_p/tau_d, not both");
+  if (const ConfigNode* n = r.Node("cutoff")) {
+    const double fc = ScalarQuantity(*n, "cutoff", dim::Frequency());
+    if (!(fc > 0)) throw InputError(n->mark(), "controller: cutoff must be positive", "cutoff", n->scalar());
+    c.tau_p = c.tau_d = 1.0 / fc;  // fc is angular: tau = 1 / (2 pi f)
+  }
+  c.tau_p = r.Quantity("tau_p", dim::Time(), c.tau_p);
+  c.tau_d = r.Quantity("tau_d", dim::Time(), c.tau_d);
+  c.kint = r.Quantity("kint", dim::None(), 0.0);
+  c.tau_int = r.Quantity("tau_int", dim::Time(), 0.0);
+  if (c.kint != 0 && !r.Has("tau_int")) r.Fail("kint", "an integrator needs tau_int (Kint / (tau_int s + 1))");
+  if (const ConfigNode* n = r.Node("leads")) {
+    for (const auto& item : RequireSeq(*n, "leads").items()) {
+      MapReader lr(item, "lead");
+      LeadSpec l;
+      if (lr.Has("centre")) {
+        l.centre = lr.Quantity("centre", dim::Frequency());
+        l.gain = lr.Quantity("gain", dim::None());
+        if (!(l.centre > 0)) lr.Fail("centre", "must be positive");
+      } else {
+        l.z0 = lr.Quantity("zero", dim::Frequency());
+        l.p0 = lr.Quantity("pole", dim::Frequency());
+        l.kld = lr.Quantity("gain", dim::None());
+        if (l.p0 >= 0) lr.Fail("pole", "the lead's pole must lie in the left half-plane (negative)");
+        if (l.z0 >= 0) lr.Fail("zero", "the lead's zero must lie in the left half-plane (negative)");
+      }
+      lr.Finish();
+      c.leads.push_back(l);
+    }
+  }
+  if (const ConfigNode* n = r.Node("notches")) {
+    for (const auto& item : RequireSeq(*n, "notches").items()) {
+      MapReader nr(item, "notch");
+      NotchSpec ns;
+      if (nr.Has("harmonic") == nr.Has("centre"))
+        throw InputError(item.mark(), "notch: give 'harmonic' (tracking) or 'centre' (fixed)", "harmonic");
+      ns.tracking = nr.Has("harmonic");
+      if (ns.tracking) {
+        ns.harmonic = nr.Quantity("harmonic", dim::None());
+        if (!(ns.harmonic > 0)) nr.Fail("harmonic", "must be positive");
+      } else {
+        ns.centre = nr.Quantity("centre", dim::Frequency());
+        if (!(ns.centre > 0)) nr.Fail("centre", "must be positive");
+      }
+      ns.name = nr.String("name", ns.tracking ? fmt::format("{}X", ns.harmonic)
+                                              : fmt::format("{:.0f}rad/s", ns.centre));
+      ns.q = nr.Quantity("q", dim::None(), 10.0);
+      if (!(ns.q > 0)) nr.Fail("q", "must be positive");
+      ns.on_from = nr.NonNegative("on_from", dim::Frequency(), 0.0);
+      ns.on_to = nr.Quantity("on_to", dim::Frequency(), 0.0);
+      if (nr.Has("on_to") && !(ns.on_to > ns.on_from)) nr.Fail("on_to", "must be above on_from");
+      nr.Finish();
+      c.notches.push_back(ns);
+    }
+  }
+  if (const ConfigNode* n = r.Node("lowpass")) {
+    MapReader lr(*n, "lowpass");
+    c.lowpass = lr.Quantity("frequency", dim::Frequency());
+    c.lowpass_order = lr.Int("order", 1);
+    if (!(c.lowpass > 0)) lr.Fail("frequency", "must be positive");
+    if (c.lowpass_order < 1 || c.lowpass_order > 2) lr.Fail("order", "must be 1 or 2");
+    lr.Finish();
+  }
+  if (const ConfigNode* n = r.Node("delay")) {
+    MapReader dr(*n, "delay");
+    c.delay = dr.Quantity("time", dim::Time());
+    c.delay_order = dr.Int("order", 2);
+    if (!(c.delay > 0)) dr.Fail("time", "must be positive");
+    if (c.delay_order < 1 || c.delay_order > 8) dr.Fail("order", "must be 1 to 8");
+    dr.Finish();
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<ControllerSpec> ParseControllers(const ConfigNode& node, const std::vector<BearingSpec>& bearings) {
+  const ConfigNode& list = RequireSeq(node, "controllers");
+  const size_t naxes = 2 * bearings.size();
+  std::vector<std::optional<ControllerSpec>> out(naxes);
+  std::vector<std::string> names;
+  for (const auto& b : bearings) names.push_back(b.name);
+  for (const auto& item : list.items()) {
+    MapReader r(item, "controller");
+    std::vector<int> which;
+    if (const ConfigNode* bn = r.Node("bearings")) {
+      for (const auto& v : RequireSeq(*bn, "bearings").items()) {
+        const std::string s = ScalarString(v, "bearings");
+        auto it = std::find(names.begin(), names.end(), s);
+        if (it == names.end()) {
+          const std::string hint = ClosestMatch(s, names);
+          throw InputError(v.mark(),
+                           fmt::format("controller: no bearing of that name (the model's bearings: {}){}",
+                                       names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
+                                       hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
+                           "bearings", s);
+        }
+        which.push_back(static_cast<int>(it - names.begin()));
+      }
+    } else {
+      if (bearings.empty())
+        throw InputError(item.mark(), "controller: the model has no bearings to control", "bearings");
+      for (size_t i = 0; i < bearings.size(); ++i) which.push_back(static_cast<int>(i));
+    }
+    std::vector<std::pair<int, const ConfigNode*>> axes;
+    if (const ConfigNode* an = r.Node("axes")) {
+      for (const auto& v : RequireSeq(*an, "axes").items()) {
+        const std::string s = ScalarString(v, "axes");
+        if (s != "x" && s != "y") throw InputError(v.mark(), "controller: an axis is x or y", "axes", s);
+        axes.emplace_back(s == "x" ? 0 : 1, &v);
+      }
+    } else {
+      axes = {{0, &item}, {1, &item}};
+    }
+    ControllerSpec c = ParseChain(r);
+    r.Finish();
+    try {
+      CheckController(c);
+    } catch (const std::invalid_argument& e) {
+      Rethrow(e, item);
+    }
+    for (int b : which)
+      for (const auto& [a, mark] : axes) {
+        auto& slot = out[2 * b + a];
+        if (slot)
+          throw InputError(mark->mark(),
+                           fmt::format("controller: bearing '{}' axis {} already has a controller",
+                                       bearings[b].name, a == 0 ? "x" : "y"),
+                           "axes", a == 0 ? "x" : "y");
+        slot = c;
+      }
+  }
+  std::vector<ControllerSpec> result;
+  for (size_t j = 0; j < naxes; ++j) {
+    if (!out[j])
+      throw InputError(list.mark(),
+                       fmt::format("controllers: bearing '{}' axis {} has no controller",
+                                   bearings[j / 2].name, j % 2 == 0 ? "x" : "y"),
+                       "controllers");
+    result.push_back(*out[j]);
+  }
+  return result;
+}
+
+}  // namespace ambsynth
