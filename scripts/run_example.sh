@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-STUDY=${1:-studies/flywheel137_openloop.yaml}
+STUDY=${1:-studies/flywheel_baseline.yaml}
 shift || true
 out=$(./build/ambsynth run "$STUDY" "$@")
 echo

@@ -1,13 +1,77 @@
-# Closed-loop baseline of the representative 137-node flywheel (seed 002, sec. 4).
+# Closed-loop baseline of the representative 137-node flywheel (seed paper 002,
+# Lei & Palazzolo, J. Sound Vib. 314 (2008) 19-38, sec. 4). The README's example.
+#
+# What it shows: ../configs/rotors/flywheel137.yaml (stator, inside-out CFRP rotor,
+# housing; 548 DOF) on its two magnetic bearings (../configs/bearings/
+# flywheel137_amb.yaml: Ki = 156.58 N/A per bearing per axis, Ks = 0.859e6 N/m,
+# 14.3 mH coils, 2 kHz current loops, 7874 V/m sensors with 10 kHz bandwidth)
+# under the seed's controller (../configs/controllers/flywheel_seed002.yaml: PID
+# Kp 8, Kd 0.0008 s, Kint 80, tau_int 50 s, cut-off 1100 Hz, three leads, seven
+# Q = 10 notches) with the notch schedule adjusted below. The closed loop has
+# 1192 states (2 x 548 structural + per bearing axis 2 current-loop, 1 sensor and
+# 21 controller states at 20,000 rpm). Analyses: closed-loop Campbell and
+# stability at 21 speeds 0-20,000 rpm, ISO 14839-3 sensitivity at 20,000 rpm.
+#
+# The seed ties gains to stiffness by Keff = Kp Gsen GPA KI - |Kpos| (L554-555);
+# the bearing file chooses Gsen = 7874 V/m and GPA = 0.5418 A/V so that Kp = 6
+# gives its 17,977 lb/in (read in lb/in; its "148,256 N/m" cannot hold the rotor
+# against the motor's negative stiffness, see the model file).
+#
+# Run (from the repository root; about 4 s on 2 idle cores):
+#   ambsynth run studies/flywheel_baseline.yaml --out /tmp/flywheel_baseline
+#
+# What the seed's exact values give (studies/flywheel_seed002_exact.yaml, the seed's
+# controller and schedule unchanged): unstable at 1000-2000 rpm and 8000-15,000
+# rpm. Causes, read from campbell.csv (label column):
+#  (1) the tracking 6X, 11X, 12X, 13X notches, which the seed leaves on at all
+#      speeds, sweep through the rotor-stator modes (131-149 Hz) at 600-1500 rpm;
+#      the notch poles then go unstable (labelled brg_*.controller, damping ratio
+#      down to -3.7 % at 1000 rpm);
+#  (2) the 1X notch, on from 8000 rpm in the seed, meets this model's
+#      rotor-stator modes, whose 1X crossings lie at 6999-13,568 rpm (the seed's
+#      lay below 5000 rpm; see the model file): unstable 8000-15,000 rpm.
+#  Before the model had structural damping, (3) the assembly's backward tilt
+#  (2 Hz) and the stator's second bending (1222 Hz, swept by 11X near 7000 rpm)
+#  were also marginally unstable (-1e-4 and -0.24 %): they were undamped.
+# Changes, within the seed's structure, and why:
+#  - (3): structural damping in the model (0.5 % at the first bending/first mode
+#    of stator and housing, 50 N s/m end-plate mounts; model file header), which
+#    every flywheel study now uses;
+#  - (1): the tracking 6X, 11X, 12X and 13X notches on from 4000 rpm (the seed
+#    already turns its 1X and 7500 rad/s notches off below 4000 rpm, L570-571);
+#  - (2): the 1X notch on from 16,000 rpm, above this model's last 1X crossing
+#    (13,568 rpm, forward conical) with the notch width (10 %) clear of it.
+# The gains, leads and the fixed notches are the seed's.
+#
+# What to expect:
+#  - stability.csv: stable at all 21 speeds; spectral abscissa <= -0.14 1/s
+#    (the undamped-but-for-0.13 % housing modes, which the bearings do not see);
+#    highest stable modal frequency 2285 Hz (seed Table 1: 1734-1743 Hz).
+#  - summary.json: closed_loop.states 1192; max_convergence_change about 1e-2
+#    between 107 and 160 retained modes (at modes near the band's top); the
+#    verdict is the same at both levels (tests/analysis/flywheel_baseline_test.cc).
+#  - sensitivity_peaks.csv: peaks 1.84 (left) and 1.56 (right) at 324 Hz, zone A.
+#  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
+#    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
 study:
   name: flywheel_baseline
   description: >-
     Flywheel137 on its two magnetic bearings with the seed's PID + lead + notch
-    controller: closed-loop Campbell and stability 0-20,000 rpm, ISO 14839-3
-    sensitivity at 20,000 rpm.
+    controller (notch schedule adjusted to this model): closed-loop Campbell and
+    stability 0-20,000 rpm, ISO 14839-3 sensitivity at 20,000 rpm.
 model: {include: ../configs/rotors/flywheel137.yaml}
+numerics:
+  modes: 160  # 107/160 modes: in-band eigenvalues agree to ~1e-2, verdicts identical
 controllers:
-  - {include: ../configs/controllers/flywheel_seed002.yaml}
+  - include: ../configs/controllers/flywheel_seed002.yaml
+    notches:
+      - {name: 1X, harmonic: 1, q: 10, on_from: 16000 rpm}
+      - {name: 6X, harmonic: 6, q: 10, on_from: 4000 rpm}
+      - {name: 11X, harmonic: 11, q: 10, on_from: 4000 rpm}
+      - {name: 12X, harmonic: 12, q: 10, on_from: 4000 rpm}
+      - {name: 13X, harmonic: 13, q: 10, on_from: 4000 rpm}
+      - {name: f7500, centre: 7500 rad/s, q: 10, on_from: 16000 rpm}
+      - {name: f10500, centre: 10500 rad/s, q: 10}
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 21}}
   sensitivity: {speed: 20000 rpm}
