@@ -66,7 +66,8 @@ CampbellResult Campbell(const ModalSolver& solver, const CampbellOptions& option
   return TrackModes(std::move(points), options.mac_threshold, solver.mac_length());
 }
 
-CampbellResult TrackModes(std::vector<ModalResult> points, double mac_threshold, double mac_length) {
+CampbellResult TrackModes(std::vector<ModalResult> points, double mac_threshold,
+                          double mac_length) {
   CampbellResult r;
   for (size_t s = 0; s < points.size(); ++s) {
     r.points.push_back(std::move(points[s]));
@@ -75,8 +76,7 @@ CampbellResult TrackModes(std::vector<ModalResult> points, double mac_threshold,
     if (s == 0) {
       for (size_t k = 0; k < modes.size(); ++k) ids[k] = r.mode_count++;
     } else {
-      std::vector<int> match =
-          Pair(r.points[s - 1].modes, modes, mac_threshold, mac_length);
+      std::vector<int> match = Pair(r.points[s - 1].modes, modes, mac_threshold, mac_length);
       for (size_t k = 0; k < modes.size(); ++k)
         ids[k] = match[k] >= 0 ? r.ids[s - 1][match[k]] : r.mode_count++;
     }

@@ -22,7 +22,8 @@ double DefaultStabilityBandHz(const std::vector<ControllerSpec>& controllers) {
     if (c.tau_d > 0) corner = std::max(corner, 1.0 / (kTwoPi * c.tau_d));
     if (c.lowpass > 0) corner = std::max(corner, c.lowpass / kTwoPi);
     for (const auto& l : c.leads)
-      other = std::max(other, (l.centre > 0 ? l.centre * std::sqrt(l.gain) : std::abs(l.p0)) / kTwoPi);
+      other =
+          std::max(other, (l.centre > 0 ? l.centre * std::sqrt(l.gain) : std::abs(l.p0)) / kTwoPi);
     for (const auto& n : c.notches)
       if (!n.tracking) other = std::max(other, n.centre / kTwoPi);
   }
@@ -112,7 +113,8 @@ Eigen::MatrixXd ClosedLoopModalSolver::ReducedMatrix(double omega, int m, Eigen:
   return A;
 }
 
-ClosedLoopModalSolver::Eig ClosedLoopModalSolver::SolveLevel(double omega, int m, bool vectors) const {
+ClosedLoopModalSolver::Eig ClosedLoopModalSolver::SolveLevel(double omega, int m,
+                                                             bool vectors) const {
   Eig r;
   r.m = m;
   r.A = ReducedMatrix(omega, m);
@@ -159,7 +161,8 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
   for (int k = 0; k < fine.e.values.size(); ++k) {
     const cd l = fine.e.values(k);
     if (l.imag() < 0) continue;
-    if (l.real() > tol * std::abs(l)) lowest_unstable = std::min(lowest_unstable, l.imag() / kTwoPi);
+    if (l.real() > tol * std::abs(l))
+      lowest_unstable = std::min(lowest_unstable, l.imag() / kTwoPi);
   }
   double max_stable = 0.0;
   for (int k = 0; k < fine.e.values.size(); ++k) {
@@ -193,9 +196,12 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
       std::vector<std::pair<std::string, double>> blocks;
       for (int i = 0; i < nw; ++i) {
         const std::string& blk = fine.w_states[i].block;
-        auto it = std::find_if(blocks.begin(), blocks.end(), [&](const auto& x) { return x.first == blk; });
-        if (it == blocks.end()) blocks.emplace_back(blk, p(2 * m + i));
-        else it->second += p(2 * m + i);
+        auto it = std::find_if(blocks.begin(), blocks.end(),
+                               [&](const auto& x) { return x.first == blk; });
+        if (it == blocks.end())
+          blocks.emplace_back(blk, p(2 * m + i));
+        else
+          it->second += p(2 * m + i);
       }
       md.label = std::max_element(blocks.begin(), blocks.end(), [](const auto& a, const auto& b2) {
                    return a.second < b2.second;

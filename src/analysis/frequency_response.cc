@@ -15,7 +15,8 @@ std::string IsoZone(double peak) {
   return "D";
 }
 
-std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w) {
+std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega,
+                                      const std::vector<double>& w) {
   const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega));
   std::vector<int> in, out;
   std::vector<AxisResponse> res;
@@ -54,7 +55,8 @@ std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s
   return out;
 }
 
-std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w) {
+std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega,
+                                         const std::vector<double>& w) {
   std::vector<AxisResponse> res;
   for (size_t b = 0; b < def.bearings.size(); ++b)
     for (int a = 0; a < 2; ++a) {

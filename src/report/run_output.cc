@@ -132,7 +132,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
         peak = std::max(peak, p.peak);
         worst = std::max(worst, p.zone);
       }
-      j["sensitivity"] = {{"peak_max", peak}, {"zone_worst", worst},
+      j["sensitivity"] = {{"peak_max", peak},
+                          {"zone_worst", worst},
                           {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)}};
     }
     j["analyses"] = res.analyses;

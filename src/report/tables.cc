@@ -76,12 +76,14 @@ void WriteModeShapesCsv(const std::string& path, const std::vector<ModalResult>&
 void WriteCampbellCsv(const std::string& path,
                       const std::vector<std::pair<const CampbellResult*, std::string>>& parts) {
   Csv csv(path);
-  csv.Line("speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,loop,label");
+  csv.Line(
+      "speed_rpm,mode,freq_hz,damping_ratio,logdec,real_per_s,imag_rad_per_s,whirl,loop,label");
   for (const auto& [c, loop] : parts)
     for (size_t s = 0; s < c->points.size(); ++s)
       for (size_t k = 0; k < c->points[s].modes.size(); ++k)
-        csv.Line(fmt::format("{},{},{}", ModeColumns(c->points[s].speed, c->ids[s][k] + 1, c->points[s].modes[k]),
-                             loop, c->points[s].modes[k].label));
+        csv.Line(fmt::format(
+            "{},{},{}", ModeColumns(c->points[s].speed, c->ids[s][k] + 1, c->points[s].modes[k]),
+            loop, c->points[s].modes[k].label));
 }
 
 void WriteCampbellCsv(const std::string& path, const CampbellResult& c, const std::string& loop) {
@@ -91,10 +93,12 @@ void WriteCampbellCsv(const std::string& path, const CampbellResult& c, const st
 void WriteStabilityCsv(const std::string& path, const std::vector<double>& speeds,
                        const std::vector<StabilityMetrics>& st) {
   Csv csv(path);
-  csv.Line("speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,max_stable_freq_hz,stable");
+  csv.Line(
+      "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,max_stable_freq_hz,stable");
   for (size_t i = 0; i < st.size(); ++i)
-    csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(speeds[i])), G(st[i].spectral_abscissa),
-                         G(st[i].min_damping_ratio), G(st[i].min_logdec), G(st[i].max_stable_freq_hz),
+    csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(speeds[i])),
+                         G(st[i].spectral_abscissa), G(st[i].min_damping_ratio),
+                         G(st[i].min_logdec), G(st[i].max_stable_freq_hz),
                          st[i].stable ? "true" : "false"));
 }
 
@@ -103,7 +107,8 @@ void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisRespons
   csv.Line("bearing,axis,freq_hz,magnitude,phase_deg");
   for (const auto& a : r)
     for (size_t k = 0; k < a.freq_hz.size(); ++k)
-      csv.Line(fmt::format("{},{},{},{},{}", a.bearing, a.axis, G(a.freq_hz[k]), G(std::abs(a.value[k])),
+      csv.Line(fmt::format("{},{},{},{},{}", a.bearing, a.axis, G(a.freq_hz[k]),
+                           G(std::abs(a.value[k])),
                            G(std::arg(a.value[k]) * 180.0 / 3.14159265358979323846)));
 }
 
@@ -111,7 +116,8 @@ void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<Sensiti
   Csv csv(path);
   csv.Line("bearing,axis,peak,peak_db,freq_hz,zone");
   for (const auto& p : peaks)
-    csv.Line(fmt::format("{},{},{},{},{},{}", p.bearing, p.axis, G(p.peak), G(p.peak_db), G(p.freq_hz), p.zone));
+    csv.Line(fmt::format("{},{},{},{},{},{}", p.bearing, p.axis, G(p.peak), G(p.peak_db),
+                         G(p.freq_hz), p.zone));
 }
 
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs) {

@@ -23,7 +23,8 @@ constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
   const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
   const std::string why = colon == std::string::npos ? msg : msg.substr(colon + 2);
   // Search the chain mapping and its blocks for the field.
-  std::function<const ConfigNode*(const ConfigNode&)> find = [&](const ConfigNode& n) -> const ConfigNode* {
+  std::function<const ConfigNode*(const ConfigNode&)> find =
+      [&](const ConfigNode& n) -> const ConfigNode* {
     if (n.IsMap()) {
       if (const ConfigNode* v = n.Find(field)) return v;
       for (const auto& [k, v] : n.entries())
@@ -47,14 +48,16 @@ ControllerSpec ParseChain(MapReader& r) {
     r.Fail("cutoff", "give 'cutoff' or the time constants tau_p/tau_d, not both");
   if (const ConfigNode* n = r.Node("cutoff")) {
     const double fc = ScalarQuantity(*n, "cutoff", dim::Frequency());
-    if (!(fc > 0)) throw InputError(n->mark(), "controller: cutoff must be positive", "cutoff", n->scalar());
+    if (!(fc > 0))
+      throw InputError(n->mark(), "controller: cutoff must be positive", "cutoff", n->scalar());
     c.tau_p = c.tau_d = 1.0 / fc;  // fc is angular: tau = 1 / (2 pi f)
   }
   c.tau_p = r.Quantity("tau_p", dim::Time(), c.tau_p);
   c.tau_d = r.Quantity("tau_d", dim::Time(), c.tau_d);
   c.kint = r.Quantity("kint", dim::None(), 0.0);
   c.tau_int = r.Quantity("tau_int", dim::Time(), 0.0);
-  if (c.kint != 0 && !r.Has("tau_int")) r.Fail("kint", "an integrator needs tau_int (Kint / (tau_int s + 1))");
+  if (c.kint != 0 && !r.Has("tau_int"))
+    r.Fail("kint", "an integrator needs tau_int (Kint / (tau_int s + 1))");
   if (const ConfigNode* n = r.Node("leads")) {
     for (const auto& item : RequireSeq(*n, "leads").items()) {
       MapReader lr(item, "lead");
@@ -67,8 +70,10 @@ ControllerSpec ParseChain(MapReader& r) {
         l.z0 = lr.Quantity("zero", dim::Frequency());
         l.p0 = lr.Quantity("pole", dim::Frequency());
         l.kld = lr.Quantity("gain", dim::None());
-        if (l.p0 >= 0) lr.Fail("pole", "the lead's pole must lie in the left half-plane (negative)");
-        if (l.z0 >= 0) lr.Fail("zero", "the lead's zero must lie in the left half-plane (negative)");
+        if (l.p0 >= 0)
+          lr.Fail("pole", "the lead's pole must lie in the left half-plane (negative)");
+        if (l.z0 >= 0)
+          lr.Fail("zero", "the lead's zero must lie in the left half-plane (negative)");
       }
       lr.Finish();
       c.leads.push_back(l);
@@ -79,7 +84,8 @@ ControllerSpec ParseChain(MapReader& r) {
       MapReader nr(item, "notch");
       NotchSpec ns;
       if (nr.Has("harmonic") == nr.Has("centre"))
-        throw InputError(item.mark(), "notch: give 'harmonic' (tracking) or 'centre' (fixed)", "harmonic");
+        throw InputError(item.mark(), "notch: give 'harmonic' (tracking) or 'centre' (fixed)",
+                         "harmonic");
       ns.tracking = nr.Has("harmonic");
       if (ns.tracking) {
         ns.harmonic = nr.Quantity("harmonic", dim::None());
@@ -120,7 +126,8 @@ ControllerSpec ParseChain(MapReader& r) {
 
 }  // namespace
 
-std::vector<ControllerSpec> ParseControllers(const ConfigNode& node, const std::vector<BearingSpec>& bearings) {
+std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
+                                             const std::vector<BearingSpec>& bearings) {
   const ConfigNode& list = RequireSeq(node, "controllers");
   const size_t naxes = 2 * bearings.size();
   std::vector<std::optional<ControllerSpec>> out(naxes);
@@ -135,24 +142,27 @@ std::vector<ControllerSpec> ParseControllers(const ConfigNode& node, const std::
         auto it = std::find(names.begin(), names.end(), s);
         if (it == names.end()) {
           const std::string hint = ClosestMatch(s, names);
-          throw InputError(v.mark(),
-                           fmt::format("controller: no bearing of that name (the model's bearings: {}){}",
-                                       names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
-                                       hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
-                           "bearings", s);
+          throw InputError(
+              v.mark(),
+              fmt::format("controller: no bearing of that name (the model's bearings: {}){}",
+                          names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")),
+                          hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
+              "bearings", s);
         }
         which.push_back(static_cast<int>(it - names.begin()));
       }
     } else {
       if (bearings.empty())
-        throw InputError(item.mark(), "controller: the model has no bearings to control", "bearings");
+        throw InputError(item.mark(), "controller: the model has no bearings to control",
+                         "bearings");
       for (size_t i = 0; i < bearings.size(); ++i) which.push_back(static_cast<int>(i));
     }
     std::vector<std::pair<int, const ConfigNode*>> axes;
     if (const ConfigNode* an = r.Node("axes")) {
       for (const auto& v : RequireSeq(*an, "axes").items()) {
         const std::string s = ScalarString(v, "axes");
-        if (s != "x" && s != "y") throw InputError(v.mark(), "controller: an axis is x or y", "axes", s);
+        if (s != "x" && s != "y")
+          throw InputError(v.mark(), "controller: an axis is x or y", "axes", s);
         axes.emplace_back(s == "x" ? 0 : 1, &v);
       }
     } else {

@@ -35,7 +35,8 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
   d.C = m.Restrict(m.C());
   d.G = m.Restrict(m.G());
   d.free_index.assign(m.dof(), -1);
-  for (size_t i = 0; i < m.free_dofs().size(); ++i) d.free_index[m.free_dofs()[i]] = static_cast<int>(i);
+  for (size_t i = 0; i < m.free_dofs().size(); ++i)
+    d.free_index[m.free_dofs()[i]] = static_cast<int>(i);
   d.bearings = study.bearings;
   d.controllers = study.controllers;
   d.nodes = m.nodes();
@@ -49,7 +50,8 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
     sp.node_j = bs.stator_node;
     for (int a = 0; a < 2; ++a) {
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
-      const double k = act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
+      const double k =
+          act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
       sp.k(a, a) = k > 0 ? k : act.Ks();
     }
     nominal.push_back(sp);
@@ -132,36 +134,45 @@ RunResults RunAnalyses(const Study& study) {
   if (study.closed_loop.enabled || study.sensitivity.enabled) {
     ClosedLoopSetup setup = MakeClosedLoopSetup(study);
     if (study.closed_loop.enabled) {
-      ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K, MakeClosedLoopOptions(study));
+      ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
+                                   MakeClosedLoopOptions(study));
       if (!solver.ok()) throw std::runtime_error("closed-loop basis failed: " + solver.message());
       std::vector<ModalResult> points;
       out.closed_loop_speeds = study.closed_loop.speeds;
       for (double w : study.closed_loop.speeds) {
         ClosedLoopModalResult r = solver.Solve(w);
-        if (!r.modal.ok) out.warnings.push_back(fmt::format("closed-loop solve at {:.6g} rad/s failed: {}", w, r.modal.message));
+        if (!r.modal.ok)
+          out.warnings.push_back(
+              fmt::format("closed-loop solve at {:.6g} rad/s failed: {}", w, r.modal.message));
         out.stability.push_back(r.stability);
         out.closed_loop_states = std::max(out.closed_loop_states, r.states);
         out.closed_loop_reduced_states = std::max(out.closed_loop_reduced_states, r.reduced_states);
-        out.closed_loop_convergence = std::max(out.closed_loop_convergence, r.modal.max_convergence_change);
-        out.closed_loop_backward_error = std::max(out.closed_loop_backward_error, r.modal.max_backward_error);
+        out.closed_loop_convergence =
+            std::max(out.closed_loop_convergence, r.modal.max_convergence_change);
+        out.closed_loop_backward_error =
+            std::max(out.closed_loop_backward_error, r.modal.max_backward_error);
         points.push_back(std::move(r.modal));
       }
       out.closed_loop_modes = solver.retained_modes();
       out.closed_loop_check_modes = solver.check_modes();
       out.closed_loop_band_hz = solver.band_hz();
-      out.closed_campbell = TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
+      out.closed_campbell =
+          TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
       out.analyses.push_back("closed_loop");
       if (out.closed_loop_convergence > 1e-2)
         out.warnings.push_back(fmt::format(
-            "closed loop: in-band eigenvalues changed by up to {:.2e} (relative) between {} and {} retained "
+            "closed loop: in-band eigenvalues changed by up to {:.2e} (relative) between {} and {} "
+            "retained "
             "modes; raise numerics.modes",
             out.closed_loop_convergence, out.closed_loop_check_modes, out.closed_loop_modes));
     }
     if (study.sensitivity.enabled) {
       out.sensitivity_speed = study.sensitivity.speed;
-      out.sensitivity = Sensitivity(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
+      out.sensitivity =
+          Sensitivity(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.sensitivity_peaks = SensitivityPeaks(out.sensitivity);
-      out.controller_bode = ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
+      out.controller_bode =
+          ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.analyses.push_back("sensitivity");
     }
     out.loop_model = std::move(setup.model);

@@ -11,8 +11,8 @@
 
 #include "ambsynth/rotor/matrix_import.h"
 #include "ambsynth/study/bearing_config.h"
-#include "ambsynth/study/controller_config.h"
 #include "ambsynth/study/config_reader.h"
+#include "ambsynth/study/controller_config.h"
 
 namespace ambsynth {
 
@@ -148,8 +148,9 @@ class ModelParser {
       if (!(zeta > 0 && zeta < 1)) dr.Fail("ratio", "must lie in (0, 1)");
       if (!(at > 0)) dr.Fail("at", "must be positive");
       if (body.spinning)
-        r.Fail("damping", "structural damping of a spinning body acts in the rotating frame; ambsynth "
-                          "supports it on non-spinning bodies only");
+        r.Fail("damping",
+               "structural damping of a spinning body acts in the rotating frame; ambsynth "
+               "supports it on non-spinning bodies only");
       body.stiffness_damping = 2.0 * zeta / at;
     }
     const ConfigNode* sections = r.Node("sections");
@@ -507,8 +508,10 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       if (st.sensitivity.speed < 0) c.Fail("speed", "must not be negative");
     }
     if (const ConfigNode* f = c.Node("frequencies")) {
-      st.sensitivity.frequencies = ParseGrid(*f, "frequencies", dim::Frequency(), "analyses.sensitivity");
-      if (!(st.sensitivity.frequencies.front() > 0)) c.Fail("frequencies", "frequencies must be positive");
+      st.sensitivity.frequencies =
+          ParseGrid(*f, "frequencies", dim::Frequency(), "analyses.sensitivity");
+      if (!(st.sensitivity.frequencies.front() > 0))
+        c.Fail("frequencies", "frequencies must be positive");
     }
     c.Finish();
   }
@@ -519,7 +522,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   for (const char* key : {"closed_loop", "sensitivity"}) {
     if (an.Find(key) && st.controllers.empty()) {
       const SourceMark* km = an.KeyMark(key);
-      throw InputError(km ? *km : an.mark(), fmt::format("analyses.{} needs `controllers` (and model bearings)", key),
+      throw InputError(km ? *km : an.mark(),
+                       fmt::format("analyses.{} needs `controllers` (and model bearings)", key),
                        key);
     }
   }
@@ -528,7 +532,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (st.sensitivity.enabled && st.sensitivity.frequencies.empty()) {
     // Default: 1 Hz to 2x the stability band, 400 log-spaced points.
     double top = 2.0 * (st.closed_loop.band_hz > 0 ? st.closed_loop.band_hz : 2200.0);
-    for (int i = 0; i < 400; ++i) st.sensitivity.frequencies.push_back(2 * kPi * std::pow(top, i / 399.0));
+    for (int i = 0; i < 400; ++i)
+      st.sensitivity.frequencies.push_back(2 * kPi * std::pow(top, i / 399.0));
   }
   if (st.critical_speeds.enabled && !st.campbell.enabled) {
     const SourceMark* km = an.KeyMark("critical_speeds");
@@ -538,9 +543,10 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   }
   if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled && !st.closed_loop.enabled &&
       !st.sensitivity.enabled)
-    throw InputError(an.mark(),
-                     "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop or sensitivity)",
-                     "analyses");
+    throw InputError(
+        an.mark(),
+        "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop or sensitivity)",
+        "analyses");
   r.Finish();
   return st;
 }

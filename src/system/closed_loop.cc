@@ -72,7 +72,9 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       d.t = NodeDirection(def, bs.rotor_node, bs.stator_node, axis_angle);
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
       const int meas = sn.node >= 0 ? sn.node : bs.rotor_node;
-      const int ref = sn.reference_node == -2 ? -1 : (sn.reference_node >= 0 ? sn.reference_node : bs.stator_node);
+      const int ref = sn.reference_node == -2
+                          ? -1
+                          : (sn.reference_node >= 0 ? sn.reference_node : bs.stator_node);
       d.s = NodeDirection(def, meas, ref, bs.frame_angle + sn.angle);
       d.Ki = act.Ki();
       d.Ks = act.Ks();
@@ -100,10 +102,13 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     b.w_states[d.z] = {d.prefix + ".current_loop_integral", "A*s", d.prefix + ".current"};
     if (d.ys >= 0) b.w_states[d.ys] = {d.prefix + ".sensor", "V", d.prefix + ".sensor"};
     for (int k = 0; k < d.ctrl.states(); ++k)
-      b.w_states[d.xc + k] = {fmt::format("{}.controller.{}", d.prefix, k), "V", d.prefix + ".controller"};
+      b.w_states[d.xc + k] = {fmt::format("{}.controller.{}", d.prefix, k), "V",
+                              d.prefix + ".controller"};
   }
-  for (const AxisData& d : ax) b.inputs.push_back({"runout." + d.prefix, "m", d.prefix + ".sensor"});
-  for (const AxisData& d : ax) b.inputs.push_back({"inject." + d.prefix, "V", d.prefix + ".controller"});
+  for (const AxisData& d : ax)
+    b.inputs.push_back({"runout." + d.prefix, "m", d.prefix + ".sensor"});
+  for (const AxisData& d : ax)
+    b.inputs.push_back({"inject." + d.prefix, "V", d.prefix + ".controller"});
   for (int n : def.force_nodes)
     for (int a = 0; a < 2; ++a)
       b.inputs.push_back({fmt::format("force.n{}.{}", n + 1, kAxis[a]), "N", "structure"});
@@ -147,7 +152,10 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
   struct Form {
     Eigen::RowVectorXd q, w, u;
   };
-  auto zero_form = [&]() { return Form{Eigen::RowVectorXd::Zero(nq), Eigen::RowVectorXd::Zero(nw), Eigen::RowVectorXd::Zero(nu)}; };
+  auto zero_form = [&]() {
+    return Form{Eigen::RowVectorXd::Zero(nq), Eigen::RowVectorXd::Zero(nw),
+                Eigen::RowVectorXd::Zero(nu)};
+  };
   std::vector<Form> y(naxes, zero_form()), e(naxes, zero_form()), u(naxes, zero_form());
   for (int j = 0; j < naxes; ++j) {
     const AxisData& d = ax[j];
@@ -266,11 +274,13 @@ Descriptor ToDescriptor(const ClosedLoopBlocks& b) {
     ta.emplace_back(i, nq + i, 1.0);
   }
   for (int k = 0; k < b.M.outerSize(); ++k)
-    for (SparseMatrixD::InnerIterator it(b.M, k); it; ++it) te.emplace_back(nq + it.row(), nq + it.col(), it.value());
+    for (SparseMatrixD::InnerIterator it(b.M, k); it; ++it)
+      te.emplace_back(nq + it.row(), nq + it.col(), it.value());
   for (int i = 0; i < nw; ++i) te.emplace_back(2 * nq + i, 2 * nq + i, 1.0);
   auto add_sparse = [](Triplets* t, const SparseMatrixD& m, int r0, int c0, double s) {
     for (int k = 0; k < m.outerSize(); ++k)
-      for (SparseMatrixD::InnerIterator it(m, k); it; ++it) t->emplace_back(r0 + it.row(), c0 + it.col(), s * it.value());
+      for (SparseMatrixD::InnerIterator it(m, k); it; ++it)
+        t->emplace_back(r0 + it.row(), c0 + it.col(), s * it.value());
   };
   auto add_dense = [](Triplets* t, const Eigen::MatrixXd& m, int r0, int c0) {
     for (int c = 0; c < m.cols(); ++c)
@@ -300,7 +310,8 @@ Descriptor ToDescriptor(const ClosedLoopBlocks& b) {
   d.D.resize(ny, nu);
   d.D.setFromTriplets(td.begin(), td.end());
   for (int i = 0; i < nq; ++i) d.states.push_back({fmt::format("q{}", i), "m or rad", "structure"});
-  for (int i = 0; i < nq; ++i) d.states.push_back({fmt::format("v{}", i), "m/s or rad/s", "structure"});
+  for (int i = 0; i < nq; ++i)
+    d.states.push_back({fmt::format("v{}", i), "m/s or rad/s", "structure"});
   for (const auto& s : b.w_states) d.states.push_back(s);
   d.inputs = b.inputs;
   d.outputs = b.outputs;
@@ -315,7 +326,8 @@ SparseStateSpace ToStateSpace(const Descriptor& d) {
   SparseMatrixD M = d.E.block(nq, nq, nq, nq);
   Eigen::SparseLU<SparseMatrixD> lu;
   lu.compute(M);
-  if (lu.info() != Eigen::Success) throw std::invalid_argument("export: the mass matrix is singular");
+  if (lu.info() != Eigen::Success)
+    throw std::invalid_argument("export: the mass matrix is singular");
   auto solve_rows = [&](const SparseMatrixD& X) {
     // Returns X with rows nq..2nq-1 replaced by M^-1 X(rows).
     SparseMatrixD rows = X.middleRows(nq, nq);
@@ -347,9 +359,11 @@ std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::
   std::vector<Eigen::MatrixXcd> out;
   const SparseMatrixC E = d.E.cast<cd>(), A = d.A.cast<cd>();
   Eigen::MatrixXcd B(d.A.rows(), inputs.size());
-  for (size_t k = 0; k < inputs.size(); ++k) B.col(k) = Eigen::VectorXd(d.B.col(inputs[k])).cast<cd>();
+  for (size_t k = 0; k < inputs.size(); ++k)
+    B.col(k) = Eigen::VectorXd(d.B.col(inputs[k])).cast<cd>();
   Eigen::MatrixXcd C(outputs.size(), d.A.cols());
-  for (size_t k = 0; k < outputs.size(); ++k) C.row(k) = Eigen::RowVectorXd(d.C.row(outputs[k])).cast<cd>();
+  for (size_t k = 0; k < outputs.size(); ++k)
+    C.row(k) = Eigen::RowVectorXd(d.C.row(outputs[k])).cast<cd>();
   Eigen::MatrixXcd D(outputs.size(), inputs.size());
   for (size_t r = 0; r < outputs.size(); ++r)
     for (size_t c = 0; c < inputs.size(); ++c) D(r, c) = d.D.coeff(outputs[r], inputs[c]);

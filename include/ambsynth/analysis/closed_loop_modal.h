@@ -43,10 +43,10 @@
 namespace ambsynth {
 
 struct ClosedLoopModalOptions {
-  double band_hz = 0.0;   ///< stability band; <= 0: default (see header)
-  int modes = 0;          ///< retained structural modes; 0: ModalSolver's rule for 5x the band
-  int check_modes = 0;    ///< coarser level; 0: about 2/3
-  double shift = 0.0;     ///< basis pencil shift, as ModalOptions
+  double band_hz = 0.0;  ///< stability band; <= 0: default (see header)
+  int modes = 0;         ///< retained structural modes; 0: ModalSolver's rule for 5x the band
+  int check_modes = 0;   ///< coarser level; 0: about 2/3
+  double shift = 0.0;    ///< basis pencil shift, as ModalOptions
   double unstable_tolerance = 1e-9;
 };
 
@@ -69,8 +69,8 @@ class ClosedLoopModalSolver {
  public:
   /// `basis_K` is the full-size stiffness for the basis (K + K_nom); `def` the
   /// loop definition (its M, K, C, G are the structure without bearing springs).
-  ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def, const SparseMatrixD& basis_K,
-                        const ClosedLoopModalOptions& options);
+  ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
+                        const SparseMatrixD& basis_K, const ClosedLoopModalOptions& options);
   ~ClosedLoopModalSolver();
 
   ClosedLoopModalResult Solve(double omega) const;
@@ -78,8 +78,9 @@ class ClosedLoopModalSolver {
   /// The reduced first-order model analysed at `omega` with `m` modes (m <= 0:
   /// the retained count): states [S eta; eta'; w]. Also returns the map
   /// x_full ~= T x_reduced in `T` when asked (full = [q; q'; w]).
-  Eigen::MatrixXd ReducedMatrix(double omega, int m, Eigen::MatrixXd* B = nullptr, Eigen::MatrixXd* C = nullptr,
-                                Eigen::MatrixXd* D = nullptr, Eigen::MatrixXd* T = nullptr) const;
+  Eigen::MatrixXd ReducedMatrix(double omega, int m, Eigen::MatrixXd* B = nullptr,
+                                Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
+                                Eigen::MatrixXd* T = nullptr) const;
 
   const ClosedLoopDefinition& definition() const { return def_; }
   int retained_modes() const { return n_; }

@@ -34,12 +34,14 @@ struct SensitivityPeak {
 std::string IsoZone(double peak);
 
 /// Sensitivity of every bearing axis at `omega` over `w` (rad/s).
-std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w);
+std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega,
+                                      const std::vector<double>& w);
 
 /// Peak of each response (largest magnitude on the grid).
 std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s);
 
 /// Controller transfer functions u/e of every bearing axis at `omega`.
-std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega, const std::vector<double>& w);
+std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega,
+                                         const std::vector<double>& w);
 
 }  // namespace ambsynth

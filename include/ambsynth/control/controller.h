@@ -41,8 +41,8 @@ struct NotchSpec {
   double centre = 0.0;    ///< rad/s (fixed)
   double harmonic = 0.0;  ///< multiple of the spin speed (tracking)
   double q = 10.0;
-  double on_from = 0.0;   ///< rad/s spin speed at which the notch switches on
-  double on_to = 0.0;     ///< rad/s at which it switches off again; <= 0: never
+  double on_from = 0.0;  ///< rad/s spin speed at which the notch switches on
+  double on_to = 0.0;    ///< rad/s at which it switches off again; <= 0: never
   /// Centre frequency at spin speed `omega` (rad/s).
   double CentreAt(double omega) const { return tracking ? harmonic * omega : centre; }
   /// Whether the notch is part of the controller at `omega`.
@@ -57,7 +57,7 @@ struct ControllerSpec {
   std::vector<NotchSpec> notches;
   double lowpass = 0.0;  ///< rad/s; 0: none
   int lowpass_order = 1;
-  double delay = 0.0;    ///< s; 0: none
+  double delay = 0.0;  ///< s; 0: none
   int delay_order = 2;
   double min_tracking_frequency = 2.0 * 3.14159265358979323846;  ///< rad/s (1 Hz)
 };

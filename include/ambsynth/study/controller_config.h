@@ -35,6 +35,7 @@ namespace ambsynth {
 /// One ControllerSpec per bearing axis, [2 b + 0] x and [2 b + 1] y, in the
 /// order of `bearings`. `node` is the `controllers` list; `where` marks errors
 /// about missing chains.
-std::vector<ControllerSpec> ParseControllers(const ConfigNode& node, const std::vector<BearingSpec>& bearings);
+std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
+                                             const std::vector<BearingSpec>& bearings);
 
 }  // namespace ambsynth

@@ -30,7 +30,7 @@ struct RunResults {
   std::vector<double> closed_loop_speeds;
   std::vector<StabilityMetrics> stability;
   CampbellResult closed_campbell;
-  int closed_loop_states = 0;      ///< largest over the speeds (full model)
+  int closed_loop_states = 0;  ///< largest over the speeds (full model)
   int closed_loop_reduced_states = 0;
   int closed_loop_modes = 0, closed_loop_check_modes = 0;
   double closed_loop_band_hz = 0.0;

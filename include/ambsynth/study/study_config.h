@@ -78,8 +78,8 @@ struct ClosedLoopAnalysisSpec {
 
 struct SensitivitySpec {
   bool enabled = false;
-  double speed = -1.0;               ///< rad/s; < 0: top of the closed-loop speed range (or 0)
-  std::vector<double> frequencies;   ///< rad/s
+  double speed = -1.0;              ///< rad/s; < 0: top of the closed-loop speed range (or 0)
+  std::vector<double> frequencies;  ///< rad/s
 };
 
 struct NumericsSpec {

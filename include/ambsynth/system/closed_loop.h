@@ -51,17 +51,18 @@ using SparseMatrixD = Eigen::SparseMatrix<double>;
 struct SignalInfo {
   std::string name;
   std::string unit;
-  std::string block;  ///< "structure", "<bearing>.<axis>.current", "... .sensor", "... .controller.<part>"
+  std::string
+      block;  ///< "structure", "<bearing>.<axis>.current", "... .sensor", "... .controller.<part>"
 };
 
 /// Everything the closed loop is built from, in free-DOF coordinates.
 struct ClosedLoopDefinition {
-  SparseMatrixD M, K, C, G;      ///< free-DOF structure without bearing springs
-  std::vector<int> free_index;   ///< full DOF -> free index or -1 (fixed)
+  SparseMatrixD M, K, C, G;     ///< free-DOF structure without bearing springs
+  std::vector<int> free_index;  ///< full DOF -> free index or -1 (fixed)
   std::vector<BearingSpec> bearings;
   std::vector<ControllerSpec> controllers;  ///< per bearing axis: [2 b + 0] x, [2 b + 1] y
-  std::vector<int> force_nodes;   ///< 0-based nodes with force inputs
-  std::vector<int> output_nodes;  ///< 0-based nodes with displacement outputs
+  std::vector<int> force_nodes;             ///< 0-based nodes with force inputs
+  std::vector<int> output_nodes;            ///< 0-based nodes with displacement outputs
   int nodes = 0;
 };
 
