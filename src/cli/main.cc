@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/units.h"
 #include "ambsynth/report/actuator_report.h"
+#include "ambsynth/report/export.h"
 #include "ambsynth/report/run_output.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/bearing_config.h"
@@ -74,6 +76,13 @@ int ActuatorCommand(const std::string& file, const std::vector<std::string>& set
   return 0;
 }
 
+int Export(const std::string& file, const std::vector<std::string>& sets, double rpm, const std::string& out) {
+  Study st = LoadStudy(file, sets);
+  ExportClosedLoop(out, st, RpmToRadPerSec(rpm));
+  std::cout << out << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +114,13 @@ int main(int argc, char** argv) {
                    "Supply voltage (V) for the slew-rate limit (default: the amplifier's)")
       ->check(CLI::PositiveNumber);
 
+  double export_rpm = 0.0;
+  auto* exp = app.add_subcommand("export", "Write the closed loop at one speed as Matrix Market files");
+  exp->add_option("study", file, "Study YAML file")->required();
+  exp->add_option("--speed", export_rpm, "Spin speed (rpm)")->required()->check(CLI::NonNegativeNumber);
+  exp->add_option("--out", out, "Output directory")->required();
+  exp->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -115,6 +131,7 @@ int main(int argc, char** argv) {
     if (*validate) return Validate(file, sets);
     if (*run) return Run(file, sets, out);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);
+    if (*exp) return Export(file, sets, export_rpm, out);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -40,6 +41,16 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
   d.bearings = study.bearings;
   d.controllers = study.controllers;
   d.nodes = m.nodes();
+  // Inputs and outputs at the bearings: force at each bearing's rotor node;
+  // displacement of its rotor and stator nodes (dynamic compliance, export).
+  for (const auto& b : study.bearings) {
+    auto add = [](std::vector<int>* v, int n) {
+      if (n >= 0 && std::find(v->begin(), v->end(), n) == v->end()) v->push_back(n);
+    };
+    add(&d.force_nodes, b.rotor_node);
+    add(&d.output_nodes, b.rotor_node);
+    add(&d.output_nodes, b.stator_node);
+  }
   std::vector<SpringSpec> nominal;
   for (size_t b = 0; b < study.bearings.size(); ++b) {
     const BearingSpec& bs = study.bearings[b];

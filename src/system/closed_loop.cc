@@ -336,10 +336,10 @@ SparseStateSpace ToStateSpace(const Descriptor& d) {
     for (int k = 0; k < X.outerSize(); ++k)
       for (SparseMatrixD::InnerIterator it(X, k); it; ++it)
         if (it.row() < nq || it.row() >= 2 * nq) t.emplace_back(it.row(), it.col(), it.value());
-    const double tol = 1e-14 * (dense.cwiseAbs().maxCoeff() + 1e-300);
+    // Only exact zeros are dropped (a diagonal, lumped M keeps A sparse).
     for (int c = 0; c < dense.cols(); ++c)
       for (int r = 0; r < nq; ++r)
-        if (std::abs(dense(r, c)) > tol) t.emplace_back(nq + r, c, dense(r, c));
+        if (dense(r, c) != 0.0) t.emplace_back(nq + r, c, dense(r, c));
     SparseMatrixD out(X.rows(), X.cols());
     out.setFromTriplets(t.begin(), t.end());
     return out;

@@ -1,0 +1,141 @@
+// `ambsynth export`: the written Matrix Market files, read back by the
+// test's own reader (not the tool's), reproduce the tool's closed-loop
+// eigenvalues (from the reduced model it analyses) and its frequency responses
+// (of the full model); index.json names every row and column.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <complex>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "ambsynth/core/units.h"
+#include "ambsynth/linalg/dense_eigen.h"
+#include "ambsynth/study/runner.h"
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::RunCli;
+using ::ambsynth::testing::SourcePath;
+using ::ambsynth::testing::TempDir;
+using cd = std::complex<double>;
+
+// Independent Matrix Market reader: coordinate real general, 1-based.
+Eigen::MatrixXd ReadMtx(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("%%MatrixMarket matrix coordinate real general", 0), 0u) << line;
+  while (std::getline(in, line) && !line.empty() && line[0] == '%') {
+  }
+  std::istringstream head(line);
+  long rows = 0, cols = 0, nnz = 0;
+  head >> rows >> cols >> nnz;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
+  for (long k = 0; k < nnz; ++k) {
+    long i = 0, j = 0;
+    double v = 0;
+    in >> i >> j >> v;
+    m(i - 1, j - 1) += v;
+  }
+  return m;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(Export, MatricesReproduceEigenvaluesAndFrequencyResponses) {
+  TempDir dir;
+  const std::string out = dir.File("exp");
+  const std::string study_file = SourcePath("studies/flywheel_baseline.yaml");
+  const auto r = RunCli("export " + study_file + " --speed 20000 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  const Eigen::MatrixXd A = ReadMtx(out + "/A.mtx"), B = ReadMtx(out + "/B.mtx");
+  const Eigen::MatrixXd C = ReadMtx(out + "/C.mtx"), D = ReadMtx(out + "/D.mtx");
+  const nlohmann::json idx = ReadJson(out + "/index.json");
+  ASSERT_EQ(idx["states"].size(), static_cast<size_t>(A.rows()));
+  ASSERT_EQ(idx["inputs"].size(), static_cast<size_t>(B.cols()));
+  ASSERT_EQ(idx["outputs"].size(), static_cast<size_t>(C.rows()));
+  EXPECT_GE(A.rows(), 1000);
+  EXPECT_EQ(idx["states"][0]["block"], "structure");
+
+  // The tool's own computations on the same study and speed.
+  const Study st = LoadStudy(study_file);
+  const double w20k = RpmToRadPerSec(20000.0);
+  ClosedLoopSetup setup = MakeClosedLoopSetup(st);
+  ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K, MakeClosedLoopOptions(st));
+  const ClosedLoopModalResult res = solver.Solve(w20k);
+
+  // (1) Eigenvalues of analysis/A.mtx contain every reported closed-loop mode.
+  const Eigen::MatrixXd Ar = ReadMtx(out + "/analysis/A.mtx");
+  const nlohmann::json aidx = ReadJson(out + "/analysis/index.json");
+  ASSERT_EQ(aidx["states"].size(), static_cast<size_t>(Ar.rows()));
+  const Eigen::MatrixXd T = ReadMtx(out + "/analysis/T.mtx");
+  EXPECT_EQ(T.rows(), A.rows());
+  EXPECT_EQ(T.cols(), Ar.rows());
+  const GeneralEigenResult e = GeneralEigen(Ar, false);
+  ASSERT_EQ(e.info, 0);
+  ASSERT_GT(res.modal.modes.size(), 20u);
+  for (const auto& m : res.modal.modes) {
+    double best = 1e300;
+    for (int k = 0; k < e.values.size(); ++k) best = std::min(best, std::abs(e.values(k) - m.lambda));
+    EXPECT_LT(best, 1e-9 * std::abs(m.lambda)) << m.lambda;
+  }
+
+  // (2) Frequency responses of the full A, B, C, D (dense solve here) equal the
+  // tool's sparse descriptor solves, for force -> displacement and inject -> ctrl_in.
+  const Descriptor d = ToDescriptor(AssembleClosedLoop(setup.def, w20k));
+  auto index_of = [&](const nlohmann::json& list, const std::string& name) {
+    for (size_t i = 0; i < list.size(); ++i)
+      if (list[i]["name"] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no signal " << name;
+    return 0;
+  };
+  const int in_f = index_of(idx["inputs"], "force.n81.x"), in_d = index_of(idx["inputs"], "inject.brg_left.x");
+  const int out_x = index_of(idx["outputs"], "node81.x"), out_e = index_of(idx["outputs"], "ctrl_in.brg_left.x");
+  const std::vector<double> w = {2 * kPi * 50.0, 2 * kPi * 324.0, 2 * kPi * 1500.0};
+  const auto h = FrequencyResponse(d, w, {in_f, in_d}, {out_x, out_e});
+  for (size_t k = 0; k < w.size(); ++k) {
+    const Eigen::MatrixXcd P = cd(0.0, w[k]) * Eigen::MatrixXcd::Identity(A.rows(), A.cols()) - A.cast<cd>();
+    Eigen::MatrixXcd Bsel(A.rows(), 2);
+    Bsel.col(0) = B.col(in_f).cast<cd>();
+    Bsel.col(1) = B.col(in_d).cast<cd>();
+    // Explicit M^-1 K makes jwI - A badly scaled (entries up to ~1e11 from the
+    // lumped rotary inertias): equilibrate rows and columns, then refine once.
+    Eigen::VectorXd rs(P.rows()), cs(P.cols());
+    for (int i = 0; i < P.rows(); ++i) rs(i) = 1.0 / P.row(i).cwiseAbs().maxCoeff();
+    const Eigen::MatrixXcd Pr = rs.cast<cd>().asDiagonal() * P;
+    for (int j = 0; j < P.cols(); ++j) cs(j) = 1.0 / Pr.col(j).cwiseAbs().maxCoeff();
+    const Eigen::MatrixXcd Ps = Pr * cs.cast<cd>().asDiagonal();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Ps);
+    const Eigen::MatrixXcd Bs = rs.cast<cd>().asDiagonal() * Bsel;
+    Eigen::MatrixXcd Y = lu.solve(Bs);
+    Y += lu.solve(Bs - Ps * Y);
+    const Eigen::MatrixXcd X = cs.cast<cd>().asDiagonal() * Y;
+    const int outs[2] = {out_x, out_e}, ins[2] = {in_f, in_d};
+    for (int o = 0; o < 2; ++o)
+      for (int i = 0; i < 2; ++i) {
+        const cd g = (C.row(outs[o]).cast<cd>() * X.col(i))(0, 0) + D(outs[o], ins[i]);
+        EXPECT_LT(std::abs(h[k](o, i) - g), 1e-7 * std::abs(g)) << "w " << w[k] << " o " << o << " i " << i;
+      }
+  }
+}
+
+TEST(Export, StudyWithoutControllersIsAnInputError) {
+  TempDir dir;
+  const auto r = RunCli("export " + SourcePath("studies/flywheel137_openloop.yaml") + " --speed 0 --out " +
+                        dir.File("exp"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("no controllers"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace ambsynth
