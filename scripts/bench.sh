@@ -5,3 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 ./build/tests/bench_campbell --benchmark_counters_tabular=true "$@"
+./build/tests/bench_closed_loop --benchmark_counters_tabular=true "$@"

@@ -27,4 +27,8 @@ if(AMBSYNTH_BUILD_BENCHMARKS)
   target_compile_definitions(bench_campbell PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Smoke run so the benchmark cannot rot; no time is asserted.
   add_test(NAME benchmark_smoke.campbell COMMAND bench_campbell --benchmark_filter=Campbell)
+  add_executable(bench_closed_loop benchmarks/bench_closed_loop.cc)
+  target_link_libraries(bench_closed_loop PRIVATE ambsynth::core benchmark::benchmark)
+  target_compile_definitions(bench_closed_loop PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME benchmark_smoke.closed_loop COMMAND bench_closed_loop --benchmark_filter=Tool_vs_Dense)
 endif()

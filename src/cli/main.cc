@@ -76,7 +76,8 @@ int ActuatorCommand(const std::string& file, const std::vector<std::string>& set
   return 0;
 }
 
-int Export(const std::string& file, const std::vector<std::string>& sets, double rpm, const std::string& out) {
+int Export(const std::string& file, const std::vector<std::string>& sets, double rpm,
+           const std::string& out) {
   Study st = LoadStudy(file, sets);
   ExportClosedLoop(out, st, RpmToRadPerSec(rpm));
   std::cout << out << "\n";
@@ -115,9 +116,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
 
   double export_rpm = 0.0;
-  auto* exp = app.add_subcommand("export", "Write the closed loop at one speed as Matrix Market files");
+  auto* exp =
+      app.add_subcommand("export", "Write the closed loop at one speed as Matrix Market files");
   exp->add_option("study", file, "Study YAML file")->required();
-  exp->add_option("--speed", export_rpm, "Spin speed (rpm)")->required()->check(CLI::NonNegativeNumber);
+  exp->add_option("--speed", export_rpm, "Spin speed (rpm)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   exp->add_option("--out", out, "Output directory")->required();
   exp->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
 

@@ -29,22 +29,25 @@ SparseMatrixD Sparse(const Eigen::MatrixXd& m) { return m.sparseView(0.0, 0.0); 
 
 void ExportClosedLoop(const std::string& dir, const Study& study, double speed) {
   if (study.controllers.empty())
-    throw InputError(SourceMark{study.file, 0, 0}, "export: the study has no controllers (a closed loop needs them)",
+    throw InputError(SourceMark{study.file, 0, 0},
+                     "export: the study has no controllers (a closed loop needs them)",
                      "controllers");
   ClosedLoopSetup setup = MakeClosedLoopSetup(study);
   const ClosedLoopBlocks blocks = AssembleClosedLoop(setup.def, speed);
   const Descriptor d = ToDescriptor(blocks);
   const SparseStateSpace ss = ToStateSpace(d);
-  ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K, MakeClosedLoopOptions(study));
-  if (!solver.ok()) throw std::runtime_error("export: closed-loop basis failed: " + solver.message());
+  ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
+                               MakeClosedLoopOptions(study));
+  if (!solver.ok())
+    throw std::runtime_error("export: closed-loop basis failed: " + solver.message());
   Eigen::MatrixXd Br, Cr, Dr, T;
   const Eigen::MatrixXd Ar = solver.ReducedMatrix(speed, 0, &Br, &Cr, &Dr, &T);
 
   const fs::path target(dir);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  const fs::path stage =
-      parent / fmt::format(".{}.partial-{}", target.filename().string(), static_cast<long>(getpid()));
+  const fs::path stage = parent / fmt::format(".{}.partial-{}", target.filename().string(),
+                                              static_cast<long>(getpid()));
   fs::remove_all(stage);
   fs::create_directories(stage / "analysis");
   try {
@@ -68,14 +71,17 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
     WriteMatrixMarket((stage / "analysis" / "T.mtx").string(), Sparse(T));
     const int m = solver.retained_modes();
     std::vector<SignalInfo> rs;
-    for (int k = 0; k < m; ++k) rs.push_back({fmt::format("eta_scaled{}", k), "m*kg^0.5/s", "structure.modal"});
-    for (int k = 0; k < m; ++k) rs.push_back({fmt::format("eta_rate{}", k), "m*kg^0.5/s", "structure.modal"});
+    for (int k = 0; k < m; ++k)
+      rs.push_back({fmt::format("eta_scaled{}", k), "m*kg^0.5/s", "structure.modal"});
+    for (int k = 0; k < m; ++k)
+      rs.push_back({fmt::format("eta_rate{}", k), "m*kg^0.5/s", "structure.modal"});
     for (const auto& s : blocks.w_states) rs.push_back(s);
     nlohmann::json ja;
     ja["study"] = study.name;
     ja["speed_rpm"] = RadPerSecToRpm(speed);
     ja["form"] =
-        "x_r' = A x_r + B u, y = C x_r + D u; x_full ~= T x_r with x_r = [S eta; eta'; w], q = Phi eta "
+        "x_r' = A x_r + B u, y = C x_r + D u; x_full ~= T x_r with x_r = [S eta; eta'; w], q = Phi "
+        "eta "
         "(Phi the M-orthonormal basis of the structure with nominal bearing stiffness)";
     ja["retained_modes"] = m;
     ja["states"] = Signals(rs);

@@ -4,10 +4,9 @@
 // (of the full model); index.json names every row and column.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <complex>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -86,7 +85,8 @@ TEST(Export, MatricesReproduceEigenvaluesAndFrequencyResponses) {
   ASSERT_GT(res.modal.modes.size(), 20u);
   for (const auto& m : res.modal.modes) {
     double best = 1e300;
-    for (int k = 0; k < e.values.size(); ++k) best = std::min(best, std::abs(e.values(k) - m.lambda));
+    for (int k = 0; k < e.values.size(); ++k)
+      best = std::min(best, std::abs(e.values(k) - m.lambda));
     EXPECT_LT(best, 1e-9 * std::abs(m.lambda)) << m.lambda;
   }
 
@@ -99,12 +99,15 @@ TEST(Export, MatricesReproduceEigenvaluesAndFrequencyResponses) {
     ADD_FAILURE() << "no signal " << name;
     return 0;
   };
-  const int in_f = index_of(idx["inputs"], "force.n81.x"), in_d = index_of(idx["inputs"], "inject.brg_left.x");
-  const int out_x = index_of(idx["outputs"], "node81.x"), out_e = index_of(idx["outputs"], "ctrl_in.brg_left.x");
+  const int in_f = index_of(idx["inputs"], "force.n81.x"),
+            in_d = index_of(idx["inputs"], "inject.brg_left.x");
+  const int out_x = index_of(idx["outputs"], "node81.x"),
+            out_e = index_of(idx["outputs"], "ctrl_in.brg_left.x");
   const std::vector<double> w = {2 * kPi * 50.0, 2 * kPi * 324.0, 2 * kPi * 1500.0};
   const auto h = FrequencyResponse(d, w, {in_f, in_d}, {out_x, out_e});
   for (size_t k = 0; k < w.size(); ++k) {
-    const Eigen::MatrixXcd P = cd(0.0, w[k]) * Eigen::MatrixXcd::Identity(A.rows(), A.cols()) - A.cast<cd>();
+    const Eigen::MatrixXcd P =
+        cd(0.0, w[k]) * Eigen::MatrixXcd::Identity(A.rows(), A.cols()) - A.cast<cd>();
     Eigen::MatrixXcd Bsel(A.rows(), 2);
     Bsel.col(0) = B.col(in_f).cast<cd>();
     Bsel.col(1) = B.col(in_d).cast<cd>();
@@ -124,15 +127,16 @@ TEST(Export, MatricesReproduceEigenvaluesAndFrequencyResponses) {
     for (int o = 0; o < 2; ++o)
       for (int i = 0; i < 2; ++i) {
         const cd g = (C.row(outs[o]).cast<cd>() * X.col(i))(0, 0) + D(outs[o], ins[i]);
-        EXPECT_LT(std::abs(h[k](o, i) - g), 1e-7 * std::abs(g)) << "w " << w[k] << " o " << o << " i " << i;
+        EXPECT_LT(std::abs(h[k](o, i) - g), 1e-7 * std::abs(g))
+            << "w " << w[k] << " o " << o << " i " << i;
       }
   }
 }
 
 TEST(Export, StudyWithoutControllersIsAnInputError) {
   TempDir dir;
-  const auto r = RunCli("export " + SourcePath("studies/flywheel137_openloop.yaml") + " --speed 0 --out " +
-                        dir.File("exp"));
+  const auto r = RunCli("export " + SourcePath("studies/flywheel137_openloop.yaml") +
+                        " --speed 0 --out " + dir.File("exp"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("no controllers"), std::string::npos) << r.err;
 }

@@ -1,0 +1,140 @@
+// Bad controller and closed-loop input, table-driven: each one-line mutation of
+// tests/study/data/bad_controller_base.yaml (bearing fixture bearing_xy.yaml)
+// is rejected by `validate` and `run` with exit code 2 and
+//   FILE:LINE:COL: error: <what> (key 'k', value 'v'),
+// and `run` writes nothing. Line numbers refer to the base file; the mutation
+// asserts the replaced text is on that line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+namespace fs = std::filesystem;
+using ::ambsynth::testing::RunCli;
+using ::ambsynth::testing::SourcePath;
+using ::ambsynth::testing::TempDir;
+
+struct Case {
+  std::string name;
+  int line;
+  std::string old_text, new_text;
+  std::string message, key, value;
+};
+
+std::vector<Case> Cases() {
+  return {
+      {"NegativeIntegratorTime", 20, "tau_int: 50 s", "tau_int: -50 s", "tau_int", "tau_int",
+       "-50 s"},
+      {"ZeroIntegratorTime", 20, "tau_int: 50 s", "tau_int: 0 s", "tau_int", "tau_int", "0 s"},
+      {"ZeroCutoff", 18, "cutoff: 1100 Hz", "cutoff: 0 Hz", "cutoff must be positive", "cutoff",
+       "0 Hz"},
+      {"ZeroNotchQ", 25, "q: 10, on_from", "q: 0, on_from", "must be positive", "q", "0"},
+      {"NegativeNotchQ", 26, "q: 10}", "q: -3}", "must be positive", "q", "-3"},
+      {"LeadPoleInRightHalfPlane", 23, "pole: -3000 rad/s", "pole: 3000 rad/s", "left half-plane",
+       "pole", "3000 rad/s"},
+      {"LeadZeroInRightHalfPlane", 23, "zero: -1000 rad/s", "zero: 1000 rad/s", "left half-plane",
+       "zero", "1000 rad/s"},
+      {"LeadCentreGainBelowOne", 22, "gain: 4}", "gain: 0.5}", "gain", "gain", "0.5"},
+      {"TrackingHarmonicNegative", 25, "harmonic: 1,", "harmonic: -1,", "must be positive",
+       "harmonic", "-1"},
+      {"SensorOnMissingNode", 13, "sensor_x: {node: 5}", "sensor_x: {node: 9}",
+       "node number out of range", "node", "9"},
+      {"ActuatorOnMissingNode", 11, "rotor_node: 5", "rotor_node: 12", "node number out of range",
+       "rotor_node", "12"},
+      {"ChainForMissingBearing", 15, "bearings: [left, right]", "bearings: [left, middle]",
+       "no bearing of that name", "bearings", "middle"},
+      {"ChainForUnknownAxis", 16, "kp: 2", "axes: [x, z]\n    kp: 2", "an axis is x or y", "axes",
+       "z"},
+      {"BandZero", 28, "band: 2000 Hz", "band: 0 Hz", "must be positive", "band", "0 Hz"},
+      {"BandNegative", 28, "band: 2000 Hz", "band: -5 Hz", "must be positive", "band", "-5 Hz"},
+  };
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Mutate(const Case& c) {
+  std::istringstream in(ReadText(SourcePath("tests/study/data/bad_controller_base.yaml")));
+  std::string line, out;
+  int n = 0;
+  bool done = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == c.line) {
+      const size_t at = line.find(c.old_text);
+      EXPECT_NE(at, std::string::npos) << "base line " << n << " is '" << line << "'";
+      if (at != std::string::npos) {
+        line.replace(at, c.old_text.size(), c.new_text);
+        done = true;
+      }
+    }
+    out += line + "\n";
+  }
+  EXPECT_TRUE(done);
+  return out;
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+class BadController : public ::testing::TestWithParam<Case> {};
+
+TEST_P(BadController, ValidateAndRunExitWithCode2AndWriteNothing) {
+  const Case& c = GetParam();
+  TempDir dir;
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  const std::string study = dir.Write("study.yaml", Mutate(c));
+  const auto v = RunCli("validate " + Quote(study));
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  const std::string prefix = study + ":" + std::to_string(c.line) + ":";
+  EXPECT_NE(v.err.find(prefix), std::string::npos) << "expected " << prefix << " in: " << v.err;
+  EXPECT_NE(v.err.find(": error: "), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find(c.message), std::string::npos)
+      << "message '" << c.message << "' in: " << v.err;
+  EXPECT_NE(v.err.find("key '" + c.key + "'"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("value '" + c.value + "'"), std::string::npos) << v.err;
+  const auto r = RunCli("run " + Quote(study) + " --out " + Quote(dir.File("run")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, v.err);
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir.File("run")));
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, BadController, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<Case>& p) { return p.param.name; });
+
+// The base is valid and runs (so each case fails for its mutation only).
+TEST(BadControllerBase, IsValidAndRuns) {
+  TempDir dir;
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  const std::string study =
+      dir.Write("study.yaml", ReadText(SourcePath("tests/study/data/bad_controller_base.yaml")));
+  const auto r = RunCli("run " + Quote(study) + " --out " + Quote(dir.File("run")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.File("run/stability.csv")));
+}
+
+// A bearing axis without a chain is an error at the controllers list.
+TEST(BadControllerBase, AxisWithoutChain) {
+  TempDir dir;
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  Case c{"", 15, "bearings: [left, right]", "bearings: [left]", "", "", ""};
+  const std::string study = dir.Write("study.yaml", Mutate(c));
+  const auto v = RunCli("validate " + Quote(study));
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_NE(v.err.find("bearing 'right' axis x has no controller"), std::string::npos) << v.err;
+}
+
+}  // namespace
+}  // namespace ambsynth
