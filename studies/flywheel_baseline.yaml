@@ -10,7 +10,8 @@
 # Q = 10 notches) with the notch schedule adjusted below. The closed loop has
 # 1192 states (2 x 548 structural + per bearing axis 2 current-loop, 1 sensor and
 # 21 controller states at 20,000 rpm). Analyses: closed-loop Campbell and
-# stability at 21 speeds 0-20,000 rpm, ISO 14839-3 sensitivity at 20,000 rpm.
+# stability at 21 speeds 0-20,000 rpm, ISO 14839-3 sensitivity, loop gain,
+# dynamic compliance and two named frequency responses at 20,000 rpm.
 #
 # The seed ties gains to stiffness by Keff = Kp Gsen GPA KI - |Kpos| (L554-555);
 # the bearing file chooses Gsen = 7874 V/m and GPA = 0.5418 A/V so that Kp = 6
@@ -50,7 +51,11 @@
 #  - summary.json: closed_loop.states 1192; max_convergence_change about 1e-2
 #    between 107 and 160 retained modes (at modes near the band's top); the
 #    verdict is the same at both levels (tests/analysis/flywheel_baseline_test.cc).
-#  - sensitivity_peaks.csv: peaks 1.84 (left) and 1.56 (right) at 324 Hz, zone A.
+#  - sensitivity_peaks.csv: peaks 1.84 (left) and 1.56 (right) at 324 Hz, zone A;
+#    sensitivity.csv, loop_gain.csv (L = 1/S - 1, other loops closed),
+#    compliance.csv (bearing displacement per unit force at the rotor node) and
+#    bode_controller.csv at 20,000 rpm.
+#  - frequency_response.csv: the two named pairs below.
 #  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
 #    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
 study:
@@ -75,3 +80,9 @@ controllers:
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 21}}
   sensitivity: {speed: 20000 rpm}
+  frequency_response:
+    speed: 20000 rpm
+    frequencies: {from: 1 Hz, to: 5 kHz, points: 300, scale: log}
+    pairs:
+      - {input: force.n81.x, output: node81.x}           # rotor at the left bearing
+      - {input: runout.brg_left.x, output: voltage.brg_left.x}  # coil volts per metre of runout

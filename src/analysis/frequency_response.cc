@@ -1,6 +1,7 @@
 #include "ambsynth/analysis/frequency_response.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace ambsynth {
 
@@ -68,6 +69,56 @@ std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double
         r.value.push_back(-ControllerTf(def.controllers[2 * b + a], omega, {0.0, wk}));
       }
       res.push_back(r);
+    }
+  return res;
+}
+
+std::vector<AxisResponse> LoopGain(const std::vector<AxisResponse>& sensitivity) {
+  std::vector<AxisResponse> out = sensitivity;
+  for (auto& r : out)
+    for (auto& v : r.value) v = 1.0 / v - 1.0;
+  return out;
+}
+
+std::vector<AxisResponse> PairResponses(const ClosedLoopDefinition& def, double omega,
+                                        const std::vector<double>& w,
+                                        const std::vector<SignalPair>& pairs) {
+  const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega));
+  std::vector<int> in, out;
+  std::vector<AxisResponse> res;
+  for (const auto& p : pairs) {
+    const int i = FindSignal(d.inputs, p.input), o = FindSignal(d.outputs, p.output);
+    if (i < 0) throw std::invalid_argument("input: no input named '" + p.input + "'");
+    if (o < 0) throw std::invalid_argument("output: no output named '" + p.output + "'");
+    in.push_back(i);
+    out.push_back(o);
+    AxisResponse r;
+    r.bearing = p.input;
+    r.axis = p.output;
+    for (double wk : w) r.freq_hz.push_back(wk / kTwoPi);
+    res.push_back(r);
+  }
+  if (pairs.empty()) return res;
+  const auto h = FrequencyResponse(d, w, in, out);
+  for (size_t k = 0; k < w.size(); ++k)
+    for (size_t j = 0; j < res.size(); ++j) res[j].value.push_back(h[k](j, j));
+  return res;
+}
+
+std::vector<AxisResponse> DynamicCompliance(const ClosedLoopDefinition& def, double omega,
+                                            const std::vector<double>& w) {
+  std::vector<SignalPair> pairs;
+  for (const auto& b : def.bearings)
+    for (const char* a : {"x", "y"})
+      pairs.push_back(
+          {"force.n" + std::to_string(b.rotor_node + 1) + "." + a, "disp." + b.name + "." + a});
+  std::vector<AxisResponse> res = PairResponses(def, omega, w, pairs);
+  size_t k = 0;
+  for (const auto& b : def.bearings)
+    for (const char* a : {"x", "y"}) {
+      res[k].bearing = b.name;
+      res[k].axis = a;
+      ++k;
     }
   return res;
 }

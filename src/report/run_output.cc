@@ -57,6 +57,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
     if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
+    if (study.frequency_response.enabled)
+      WritePairResponseCsv((stage / "frequency_response.csv").string(), res.pair_responses);
     if (study.closed_loop.enabled) {
       std::vector<std::pair<const CampbellResult*, std::string>> parts;
       if (study.campbell.enabled) parts.emplace_back(&res.campbell, "open");
@@ -68,6 +70,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       WriteAxisResponseCsv((stage / "sensitivity.csv").string(), res.sensitivity);
       WriteSensitivityPeaksCsv((stage / "sensitivity_peaks.csv").string(), res.sensitivity_peaks);
       WriteAxisResponseCsv((stage / "bode_controller.csv").string(), res.controller_bode);
+      WriteAxisResponseCsv((stage / "loop_gain.csv").string(), res.loop_gain);
+      WriteAxisResponseCsv((stage / "compliance.csv").string(), res.compliance);
     }
 
     nlohmann::json j;

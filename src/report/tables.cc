@@ -112,6 +112,16 @@ void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisRespons
                            G(std::arg(a.value[k]) * 180.0 / 3.14159265358979323846)));
 }
 
+void WritePairResponseCsv(const std::string& path, const std::vector<AxisResponse>& r) {
+  Csv csv(path);
+  csv.Line("input,output,freq_hz,magnitude,phase_deg");
+  for (const auto& a : r)
+    for (size_t k = 0; k < a.freq_hz.size(); ++k)
+      csv.Line(fmt::format("{},{},{},{},{}", a.bearing, a.axis, G(a.freq_hz[k]),
+                           G(std::abs(a.value[k])),
+                           G(std::arg(a.value[k]) * 180.0 / 3.14159265358979323846)));
+}
+
 void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks) {
   Csv csv(path);
   csv.Line("bearing,axis,peak,peak_db,freq_hz,zone");

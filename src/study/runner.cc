@@ -41,16 +41,8 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
   d.bearings = study.bearings;
   d.controllers = study.controllers;
   d.nodes = m.nodes();
-  // Inputs and outputs at the bearings: force at each bearing's rotor node;
-  // displacement of its rotor and stator nodes (dynamic compliance, export).
-  for (const auto& b : study.bearings) {
-    auto add = [](std::vector<int>* v, int n) {
-      if (n >= 0 && std::find(v->begin(), v->end(), n) == v->end()) v->push_back(n);
-    };
-    add(&d.force_nodes, b.rotor_node);
-    add(&d.output_nodes, b.rotor_node);
-    add(&d.output_nodes, b.stator_node);
-  }
+  // Inputs and outputs at the bearings (force, displacement).
+  DefaultSignalNodes(study.bearings, &d.force_nodes, &d.output_nodes);
   std::vector<SpringSpec> nominal;
   for (size_t b = 0; b < study.bearings.size(); ++b) {
     const BearingSpec& bs = study.bearings[b];
@@ -142,7 +134,7 @@ RunResults RunAnalyses(const Study& study) {
           fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
     out.analyses.push_back("ucs_map");
   }
-  if (study.closed_loop.enabled || study.sensitivity.enabled) {
+  if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled) {
     ClosedLoopSetup setup = MakeClosedLoopSetup(study);
     if (study.closed_loop.enabled) {
       ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
@@ -184,7 +176,15 @@ RunResults RunAnalyses(const Study& study) {
       out.sensitivity_peaks = SensitivityPeaks(out.sensitivity);
       out.controller_bode =
           ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
+      out.loop_gain = LoopGain(out.sensitivity);
+      out.compliance =
+          DynamicCompliance(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.analyses.push_back("sensitivity");
+    }
+    if (study.frequency_response.enabled) {
+      const auto& f = study.frequency_response;
+      out.pair_responses = PairResponses(setup.def, f.speed, f.frequencies, f.pairs);
+      out.analyses.push_back("frequency_response");
     }
     out.loop_model = std::move(setup.model);
   }

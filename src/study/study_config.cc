@@ -13,6 +13,7 @@
 #include "ambsynth/study/bearing_config.h"
 #include "ambsynth/study/config_reader.h"
 #include "ambsynth/study/controller_config.h"
+#include "ambsynth/system/closed_loop.h"
 
 namespace ambsynth {
 
@@ -515,11 +516,48 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     }
     c.Finish();
   }
+  const ConfigNode* fr_node = ar.Node("frequency_response");
   ar.Finish();
   if (const ConfigNode* n = r.Node("controllers")) {
     st.controllers = ParseControllers(*n, st.bearings);
   }
-  for (const char* key : {"closed_loop", "sensitivity"}) {
+  if (fr_node) {
+    MapReader c(*fr_node, "analyses.frequency_response");
+    FrequencyResponseSpec& f = st.frequency_response;
+    f.enabled = true;
+    f.speed = c.NonNegative("speed", dim::Frequency(), 0.0);
+    if (const ConfigNode* g = c.Node("frequencies")) {
+      f.frequencies = ParseGrid(*g, "frequencies", dim::Frequency(), "analyses.frequency_response");
+      if (!(f.frequencies.front() > 0)) c.Fail("frequencies", "frequencies must be positive");
+    } else {
+      for (int i = 0; i < 400; ++i) f.frequencies.push_back(2 * kPi * std::pow(4400.0, i / 399.0));
+    }
+    std::vector<int> force_nodes, output_nodes;
+    DefaultSignalNodes(st.bearings, &force_nodes, &output_nodes);
+    std::vector<std::string> ins, outs;
+    for (const auto& x : ClosedLoopInputs(st.bearings, force_nodes)) ins.push_back(x.name);
+    for (const auto& x : ClosedLoopOutputs(st.bearings, output_nodes)) outs.push_back(x.name);
+    for (const auto& item : RequireSeq(c.RequiredNode("pairs"), "pairs").items()) {
+      MapReader p(item, "frequency_response pair");
+      SignalPair sp{p.String("input"), p.String("output")};
+      p.Finish();
+      auto check = [&](const std::string& key, const std::string& name,
+                       const std::vector<std::string>& list) {
+        if (std::find(list.begin(), list.end(), name) != list.end()) return;
+        const std::string hint = ClosestMatch(name, list);
+        p.Fail(key, fmt::format("no {} of that name{}", key,
+                                hint.empty()
+                                    ? fmt::format(" (e.g. '{}')", list.empty() ? "" : list.front())
+                                    : fmt::format("; did you mean '{}'?", hint)));
+      };
+      check("input", sp.input, ins);
+      check("output", sp.output, outs);
+      f.pairs.push_back(sp);
+    }
+    if (f.pairs.empty()) c.Fail("pairs", "list at least one {input, output} pair");
+    c.Finish();
+  }
+  for (const char* key : {"closed_loop", "sensitivity", "frequency_response"}) {
     if (an.Find(key) && st.controllers.empty()) {
       const SourceMark* km = an.KeyMark(key);
       throw InputError(km ? *km : an.mark(),
@@ -542,11 +580,11 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                      "critical_speeds");
   }
   if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled && !st.closed_loop.enabled &&
-      !st.sensitivity.enabled)
-    throw InputError(
-        an.mark(),
-        "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop or sensitivity)",
-        "analyses");
+      !st.sensitivity.enabled && !st.frequency_response.enabled)
+    throw InputError(an.mark(),
+                     "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop, "
+                     "sensitivity or frequency_response)",
+                     "analyses");
   r.Finish();
   return st;
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/SparseLU>
 #include <Eigen/UmfPackSupport>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,6 +34,58 @@ Eigen::VectorXd NodeDirection(const ClosedLoopDefinition& def, int plus, int min
 }
 
 }  // namespace
+
+std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
+                                         const std::vector<int>& force_nodes) {
+  std::vector<SignalInfo> v;
+  for (const char* kind : {"runout", "inject"})
+    for (const auto& b : bearings)
+      for (const char* a : kAxis) {
+        const std::string p = b.name + "." + a;
+        const bool runout = kind[0] == 'r';
+        v.push_back({std::string(kind) + "." + p, runout ? "m" : "V",
+                     p + (runout ? ".sensor" : ".controller")});
+      }
+  for (int n : force_nodes)
+    for (const char* a : kAxis)
+      v.push_back({fmt::format("force.n{}.{}", n + 1, a), "N", "structure"});
+  return v;
+}
+
+std::vector<SignalInfo> ClosedLoopOutputs(const std::vector<BearingSpec>& bearings,
+                                          const std::vector<int>& output_nodes) {
+  struct Kind {
+    const char* name;
+    const char* unit;
+    const char* block;  // "" = structure
+  };
+  const Kind kinds[] = {{"disp", "m", ""},           {"ctrl_in", "V", "controller"},
+                        {"sensor", "V", "sensor"},   {"current", "A", "current"},
+                        {"voltage", "V", "current"}, {"command", "V", "controller"}};
+  std::vector<SignalInfo> v;
+  for (const Kind& k : kinds)
+    for (const auto& b : bearings)
+      for (const char* a : kAxis) {
+        const std::string p = b.name + "." + a;
+        v.push_back({std::string(k.name) + "." + p, k.unit,
+                     std::string(k.block).empty() ? "structure" : p + "." + k.block});
+      }
+  for (int n : output_nodes)
+    for (const char* a : kAxis) v.push_back({fmt::format("node{}.{}", n + 1, a), "m", "structure"});
+  return v;
+}
+
+void DefaultSignalNodes(const std::vector<BearingSpec>& bearings, std::vector<int>* force_nodes,
+                        std::vector<int>* output_nodes) {
+  auto add = [](std::vector<int>* v, int n) {
+    if (n >= 0 && std::find(v->begin(), v->end(), n) == v->end()) v->push_back(n);
+  };
+  for (const auto& b : bearings) {
+    add(force_nodes, b.rotor_node);
+    add(output_nodes, b.rotor_node);
+    add(output_nodes, b.stator_node);
+  }
+}
 
 int FindSignal(const std::vector<SignalInfo>& list, const std::string& name) {
   for (size_t i = 0; i < list.size(); ++i)
@@ -250,6 +303,16 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       add_out({fmt::format("node{}.{}", n + 1, kAxis[a]), "m", "structure"}, f);
       vrows.push_back(Eigen::RowVectorXd::Zero(nq));
     }
+  // The names are those the study layer validates against (ClosedLoopInputs/Outputs).
+  {
+    const auto in = ClosedLoopInputs(def.bearings, def.force_nodes);
+    const auto out = ClosedLoopOutputs(def.bearings, def.output_nodes);
+    bool same = in.size() == b.inputs.size() && out.size() == b.outputs.size();
+    for (size_t i = 0; same && i < in.size(); ++i) same = in[i].name == b.inputs[i].name;
+    for (size_t i = 0; same && i < out.size(); ++i) same = out[i].name == b.outputs[i].name;
+    if (!same)
+      throw std::logic_error("closed loop: signal names differ from ClosedLoopInputs/Outputs");
+  }
   const int ny = static_cast<int>(rows.size());
   b.Cq.resize(ny, nq);
   b.Cv.resize(ny, nq);

@@ -125,6 +125,31 @@ TEST(BadControllerBase, IsValidAndRuns) {
   EXPECT_TRUE(fs::exists(dir.File("run/stability.csv")));
 }
 
+// Named frequency-response pairs: an unknown name is an error with a hint; a
+// valid pair writes frequency_response.csv.
+TEST(BadControllerBase, FrequencyResponsePairs) {
+  TempDir dir;
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  const std::string base = ReadText(SourcePath("tests/study/data/bad_controller_base.yaml"));
+  const std::string bad = dir.Write(
+      "bad.yaml",
+      base + "  frequency_response:\n    pairs: [{input: force.n1.x, output: node1.xx}]\n");
+  const auto v = RunCli("validate " + Quote(bad));
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_NE(v.err.find(bad + ":30:"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("did you mean 'node1.x'"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("value 'node1.xx'"), std::string::npos) << v.err;
+  const std::string good =
+      dir.Write("good.yaml", base +
+                                 "  frequency_response:\n    frequencies: [10 Hz, 100 Hz]\n"
+                                 "    pairs: [{input: force.n1.x, output: node1.x}]\n");
+  const auto r = RunCli("run " + Quote(good) + " --out " + Quote(dir.File("run")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = ReadText(dir.File("run/frequency_response.csv"));
+  EXPECT_EQ(csv.rfind("input,output,freq_hz,magnitude,phase_deg\nforce.n1.x,node1.x,10,", 0), 0u)
+      << csv;
+}
+
 // A bearing axis without a chain is an error at the controllers list.
 TEST(BadControllerBase, AxisWithoutChain) {
   TempDir dir;

@@ -37,6 +37,24 @@ std::string IsoZone(double peak);
 std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega,
                                       const std::vector<double>& w);
 
+/// Open-loop gain of each axis with the other loops closed, L = 1 / S - 1.
+std::vector<AxisResponse> LoopGain(const std::vector<AxisResponse>& sensitivity);
+
+/// Dynamic compliance of each bearing axis: rotor-minus-stator displacement
+/// along the axis per unit force on the rotor node along the same axis (m/N),
+/// all loops closed. Needs force inputs at the bearings' rotor nodes.
+std::vector<AxisResponse> DynamicCompliance(const ClosedLoopDefinition& def, double omega,
+                                            const std::vector<double>& w);
+
+/// Any named input/output pairs of the full model (names as in
+/// system/closed_loop.h); throws std::invalid_argument naming an unknown signal.
+struct SignalPair {
+  std::string input, output;
+};
+std::vector<AxisResponse> PairResponses(const ClosedLoopDefinition& def, double omega,
+                                        const std::vector<double>& w,
+                                        const std::vector<SignalPair>& pairs);
+
 /// Peak of each response (largest magnitude on the grid).
 std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s);
 

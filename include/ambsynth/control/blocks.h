@@ -22,9 +22,15 @@
 //                      sum_k c_k (-sT)^k / sum_k c_k (sT)^k,
 //                      c_k = (2n - k)! n! / ((2n)! k! (n - k)!); order 0: 1.
 //
-// Realisations are controllable companion forms, scaled for conditioning.
-// Each factory throws std::invalid_argument("field: why") on a non-positive
-// time constant, Q or frequency, or a right-half-plane pole.
+// Realisations are scaled state-space forms whose entries are of the order of
+// the block's own frequencies (the notch's largest entry is w0, not w0^2; the
+// Pade form is a frequency-scaled companion form), for conditioning.
+// Each factory throws std::invalid_argument("field: why") on: tau < 0 (P) or
+// tau <= 0 (D); tau_int <= 0; a lead zero z0 or pole p0 >= 0 (both must lie in
+// the left half-plane; |p0| > |z0| is not required, so a "lead" may be a lag);
+// kld = 0; LeadFromCentre centre <= 0 or gain <= 1; w0 <= 0 or q <= 0;
+// lowpass <= 0 or lowpass_order not 1 or 2; delay < 0 or delay_order outside
+// 0..8; non-finite gains.
 //
 // The *Tf functions evaluate the same transfer functions directly from the
 // formulas above (tests compare the realisations against them).

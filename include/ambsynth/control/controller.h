@@ -59,7 +59,9 @@ struct ControllerSpec {
   int lowpass_order = 1;
   double delay = 0.0;  ///< s; 0: none
   int delay_order = 2;
-  double min_tracking_frequency = 2.0 * 3.14159265358979323846;  ///< rad/s (1 Hz)
+  /// rad/s (1 Hz); must stay positive, or a tracking notch at standstill would
+  /// have a zero centre frequency (RealizeController then throws "w0: ...").
+  double min_tracking_frequency = 2.0 * 3.14159265358979323846;
 };
 
 /// The chain realised at spin speed `omega`: input = sensor voltage y (V),

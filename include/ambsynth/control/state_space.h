@@ -21,7 +21,8 @@ struct StateSpace {
   int inputs() const { return static_cast<int>(D.cols()); }
   int outputs() const { return static_cast<int>(D.rows()); }
 
-  /// G(s) (outputs x inputs), by a dense LU solve of (s I - A).
+  /// G(s) (outputs x inputs), by a dense LU solve of (s I - A); at a pole of
+  /// the system the result is not finite (inf/NaN), not an error.
   Eigen::MatrixXcd Response(std::complex<double> s) const;
   /// SISO shorthand: G(s)(0, 0).
   std::complex<double> Siso(std::complex<double> s) const { return Response(s)(0, 0); }

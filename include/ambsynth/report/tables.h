@@ -35,6 +35,8 @@ void WriteStabilityCsv(const std::string& path, const std::vector<double>& speed
                        const std::vector<StabilityMetrics>& stability);
 /// sensitivity.csv / bode_controller.csv: bearing,axis,freq_hz,magnitude,phase_deg
 void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
+/// frequency_response.csv: input,output,freq_hz,magnitude,phase_deg
+void WritePairResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
 /// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone
 void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks);
 

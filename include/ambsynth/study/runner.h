@@ -37,7 +37,8 @@ struct RunResults {
   double closed_loop_convergence = 0.0;  ///< max relative change between the two levels
   double closed_loop_backward_error = 0.0;
   double sensitivity_speed = 0.0;
-  std::vector<AxisResponse> sensitivity, controller_bode;
+  std::vector<AxisResponse> sensitivity, controller_bode, loop_gain, compliance;
+  std::vector<AxisResponse> pair_responses;  ///< analysis frequency_response
   std::vector<SensitivityPeak> sensitivity_peaks;
 };
 

@@ -27,6 +27,8 @@
 //     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
 //     closed_loop:     {speeds: GRID, band, mac_threshold}   (needs `controllers`)
 //     sensitivity:     {speed, frequencies: GRID}            (needs `controllers`)
+//     frequency_response: {speed, frequencies: GRID, pairs: [{input, output}]}
+//                      named signals of system/closed_loop.h (needs `controllers`)
 //   controllers: [...]  one chain per bearing axis, see study/controller_config.h
 //   A speed or stiffness GRID is a list of values or {from, to, points, scale: linear | log}.
 //
@@ -38,6 +40,7 @@
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
+#include "ambsynth/analysis/frequency_response.h"
 #include "ambsynth/control/controller.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
@@ -82,6 +85,13 @@ struct SensitivitySpec {
   std::vector<double> frequencies;  ///< rad/s
 };
 
+struct FrequencyResponseSpec {
+  bool enabled = false;
+  double speed = 0.0;               ///< rad/s
+  std::vector<double> frequencies;  ///< rad/s
+  std::vector<SignalPair> pairs;    ///< input/output names (system/closed_loop.h)
+};
+
 struct NumericsSpec {
   int modes = 0;
   int check_modes = 0;
@@ -103,6 +113,7 @@ struct Study {
   std::vector<ControllerSpec> controllers;  ///< per bearing axis (when `controllers` is given)
   ClosedLoopAnalysisSpec closed_loop;
   SensitivitySpec sensitivity;
+  FrequencyResponseSpec frequency_response;
 };
 
 /// Builds the typed study from a merged tree (after overrides).

@@ -108,6 +108,19 @@ std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::
                                                 const std::vector<int>& inputs,
                                                 const std::vector<int>& outputs);
 
+/// The input and output signals of the loop of `def` (names as above, in matrix
+/// order); they depend only on the bearings and the force/output nodes.
+std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
+                                         const std::vector<int>& force_nodes);
+std::vector<SignalInfo> ClosedLoopOutputs(const std::vector<BearingSpec>& bearings,
+                                          const std::vector<int>& output_nodes);
+
+/// The default signal nodes of a study: a force input at each bearing's rotor
+/// node, displacement outputs at each bearing's rotor and stator nodes (in
+/// bearing order, without repeats); `extra_*` are appended.
+void DefaultSignalNodes(const std::vector<BearingSpec>& bearings, std::vector<int>* force_nodes,
+                        std::vector<int>* output_nodes);
+
 /// Index of a named input/output; -1 if absent.
 int FindSignal(const std::vector<SignalInfo>& list, const std::string& name);
 
