@@ -77,8 +77,20 @@ controllers:
       - {name: 13X, harmonic: 13, q: 10, on_from: 4000 rpm}
       - {name: f7500, centre: 7500 rad/s, q: 10, on_from: 16000 rpm}
       - {name: f10500, centre: 10500 rad/s, q: 10}
+disturbances:
+  # Seed L614-616: imbalance e = 0.635 um at rotor nodes 81 and 113, 90 deg apart.
+  # The eccentricity is taken of half the rotor's mass per plane (8.87 kg / 2), so
+  # each plane carries U = 4.435 kg x 0.635 um = 2.82e-6 kg m (together the whole
+  # rotor at e = 0.635 um: ISO 1940 grade G1.3 at 20,000 rpm).
+  imbalance:
+    - {node: 81, mass: 4.435 kg, eccentricity: 0.635 um, phase: 0 deg}
+    - {node: 113, mass: 4.435 kg, eccentricity: 0.635 um, phase: 90 deg}
+  # Seed Table 2 (23 harmonics), the same track at both bearings' sensors.
+  runout:
+    - {bearings: [brg_left, brg_right], include: ../configs/disturbances/runout_seed002.yaml}
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 21}}
+  harmonic_response: {speeds: {from: 0 rpm, to: 20000 rpm, points: 101}}
   sensitivity: {speed: 20000 rpm}
   frequency_response:
     speed: 20000 rpm

@@ -51,3 +51,6 @@ actuator:
 amplifier: {gain: 0.5418 A/V, bandwidth: 2 kHz, max_voltage: 150 V, max_current: 10 A}
 sensor: {gain: 7874 V/m, bandwidth: 10 kHz}
 equivalent_pd: {kp: 6, kd: 0.0002 s}
+# Catcher (backup) bearing radial clearance: half the magnetic gap, 10 mil, so the
+# rotor lands before it touches the poles (the paper's 254 um offset "too large").
+catcher_clearance: 0.254 mm

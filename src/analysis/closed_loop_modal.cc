@@ -164,6 +164,19 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
     if (l.real() > tol * std::abs(l))
       lowest_unstable = std::min(lowest_unstable, l.imag() / kTwoPi);
   }
+  int above = 0;
+  double lowest_above = 0.0;
+  for (int k = 0; k < fine.e.values.size(); ++k) {
+    const cd l = fine.e.values(k);
+    const double f = l.imag() / kTwoPi;
+    if (l.imag() < 0 || f <= band_hz_) continue;
+    if (l.real() > tol * std::abs(l)) {
+      ++above;
+      lowest_above = above == 1 ? f : std::min(lowest_above, f);
+    }
+  }
+  out.stability.unstable_above_band = above;
+  out.stability.lowest_unstable_above_band_hz = lowest_above;
   double max_stable = 0.0;
   for (int k = 0; k < fine.e.values.size(); ++k) {
     const cd l = fine.e.values(k);

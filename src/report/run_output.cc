@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,7 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
     if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
+    if (study.harmonic_response.enabled) WriteHarmonicResponseCsvs(stage.string(), res.harmonic);
     if (study.frequency_response.enabled)
       WritePairResponseCsv((stage / "frequency_response.csv").string(), res.pair_responses);
     if (study.closed_loop.enabled) {
@@ -110,7 +112,13 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.closed_loop.enabled) {
       bool stable = true;
       double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmax = zmin;
+      int above_max = 0;
+      double above_low = 0.0;
       for (const auto& st : res.stability) {
+        above_max = std::max(above_max, st.unstable_above_band);
+        if (st.unstable_above_band > 0)
+          above_low = above_low > 0 ? std::min(above_low, st.lowest_unstable_above_band_hz)
+                                    : st.lowest_unstable_above_band_hz;
         stable = stable && st.stable;
         zmin = std::min(zmin, st.min_damping_ratio);
         amax = std::max(amax, st.spectral_abscissa);
@@ -120,7 +128,9 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
                         {"min_damping_ratio", zmin},
                         {"spectral_abscissa_max_per_s", amax},
                         {"max_stable_freq_hz", fmax},
-                        {"band_hz", res.closed_loop_band_hz}};
+                        {"band_hz", res.closed_loop_band_hz},
+                        {"unstable_above_band_max", above_max},
+                        {"lowest_unstable_above_band_hz", above_low > 0 ? nlohmann::json(above_low) : nlohmann::json(nullptr)}};
       j["closed_loop"] = {{"states", res.closed_loop_states},
                           {"reduced_states", res.closed_loop_reduced_states},
                           {"retained_modes", res.closed_loop_modes},
@@ -139,6 +149,30 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       j["sensitivity"] = {{"peak_max", peak},
                           {"zone_worst", worst},
                           {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)}};
+    }
+    if (study.harmonic_response.enabled) {
+      double vmax = 0.0, mmin = std::numeric_limits<double>::infinity(), at = 0.0, rmax = 0.0;
+      std::string at_where, zone = "A";
+      for (const auto& v : res.harmonic.voltage) {
+        vmax = std::max(vmax, v.peak);
+        if (std::isfinite(v.margin) && v.margin < mmin) {
+          mmin = v.margin;
+          at = v.speed;
+          at_where = v.bearing + "." + v.axis;
+        }
+      }
+      for (const auto& d : res.harmonic.displacement)
+        if (std::isfinite(d.ratio)) {
+          rmax = std::max(rmax, d.ratio);
+          zone = std::max(zone, d.zone);
+        }
+      j["voltage"] = {{"peak_max_V", vmax},
+                      {"margin_min", std::isfinite(mmin) ? nlohmann::json(mmin) : nlohmann::json(nullptr)},
+                      {"at_speed_rpm", RadPerSecToRpm(at)},
+                      {"at", at_where}};
+      j["displacement"] = {{"ratio_max", rmax}, {"zone_worst", zone}};
+      j["harmonic_response"] = {{"speeds", study.harmonic_response.options.speeds.size()},
+                                {"harmonics", res.harmonic.harmonics}};
     }
     j["analyses"] = res.analyses;
     j["numerics"] = {{"retained_modes", res.retained_modes},

@@ -198,6 +198,10 @@ BearingSpec ParseBearing(const ConfigNode& node, const NodeResolver& nodes, bool
     if (pd.kd < 0) p.Fail("kd", "must not be negative");
     b.equivalent_pd = pd;
   }
+  if (r.Has("catcher_clearance")) {
+    b.catcher_clearance = r.Quantity("catcher_clearance", dim::Length());
+    if (!(b.catcher_clearance > 0)) r.Fail("catcher_clearance", "must be positive");
+  }
   r.Finish();
   return b;
 }

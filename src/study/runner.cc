@@ -43,6 +43,9 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
   d.nodes = m.nodes();
   // Inputs and outputs at the bearings (force, displacement).
   DefaultSignalNodes(study.bearings, &d.force_nodes, &d.output_nodes);
+  for (const auto& im : study.disturbances.imbalance)
+    if (std::find(d.force_nodes.begin(), d.force_nodes.end(), im.node) == d.force_nodes.end())
+      d.force_nodes.push_back(im.node);
   std::vector<SpringSpec> nominal;
   for (size_t b = 0; b < study.bearings.size(); ++b) {
     const BearingSpec& bs = study.bearings[b];
@@ -134,7 +137,8 @@ RunResults RunAnalyses(const Study& study) {
           fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
     out.analyses.push_back("ucs_map");
   }
-  if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled) {
+  if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled ||
+      study.harmonic_response.enabled) {
     ClosedLoopSetup setup = MakeClosedLoopSetup(study);
     if (study.closed_loop.enabled) {
       ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
@@ -159,6 +163,22 @@ RunResults RunAnalyses(const Study& study) {
       out.closed_loop_modes = solver.retained_modes();
       out.closed_loop_check_modes = solver.check_modes();
       out.closed_loop_band_hz = solver.band_hz();
+      {
+        int speeds_with = 0;
+        double lowest = 0.0;
+        for (const auto& st : out.stability)
+          if (st.unstable_above_band > 0) {
+            ++speeds_with;
+            lowest = lowest > 0 ? std::min(lowest, st.lowest_unstable_above_band_hz)
+                                : st.lowest_unstable_above_band_hz;
+          }
+        if (speeds_with > 0)
+          out.warnings.push_back(fmt::format(
+              "closed loop: at {} of {} speeds, retained modes above the {:.0f} Hz stability band are "
+              "unstable (lowest at {:.0f} Hz); they are outside the verdict, but harmonic responses near "
+              "them are not steady states",
+              speeds_with, out.stability.size(), out.closed_loop_band_hz, lowest));
+      }
       out.closed_campbell =
           TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
       out.analyses.push_back("closed_loop");
@@ -180,6 +200,11 @@ RunResults RunAnalyses(const Study& study) {
       out.compliance =
           DynamicCompliance(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.analyses.push_back("sensitivity");
+    }
+    if (study.harmonic_response.enabled) {
+      out.harmonic = HarmonicResponse(setup.def, study.disturbances.imbalance, study.disturbances.runout,
+                                      study.harmonic_response.options);
+      out.analyses.push_back("harmonic_response");
     }
     if (study.frequency_response.enabled) {
       const auto& f = study.frequency_response;

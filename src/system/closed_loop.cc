@@ -449,3 +449,72 @@ std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::
 }
 
 }  // namespace ambsynth
+
+namespace ambsynth {
+
+struct HarmonicSolver::Impl {
+  using SparseMatrixC = Eigen::SparseMatrix<std::complex<double>>;
+  SparseMatrixD K, M, D, Fw, Aw, Awq, Awv;  // sparse copies
+  SparseMatrixD Bu;                          // stacked [Fu; Bw]
+  Eigen::SparseMatrix<double> Cq, Cv, Cw, Du;
+  Eigen::UmfPackLU<SparseMatrixC> lu;
+  bool analysed = false;
+};
+
+HarmonicSolver::HarmonicSolver(const ClosedLoopBlocks& b) : b_(b), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.K = b.Kp;
+  m.M = b.M;
+  m.D = b.D;
+  m.Fw = b.Fw;
+  m.Aw = b.Aw.sparseView(0.0, 0.0);
+  m.Awq = b.Awq.sparseView(0.0, 0.0);
+  m.Awv = b.Awv.sparseView(0.0, 0.0);
+  const int nq = b.nq(), nw = b.nw(), nu = static_cast<int>(b.inputs.size());
+  Eigen::MatrixXd Bstack = Eigen::MatrixXd::Zero(nq + nw, nu);
+  Bstack.topRows(nq) = Eigen::MatrixXd(b.Fu);
+  Bstack.bottomRows(nw) = b.Bw;
+  m.Bu = Bstack.sparseView(0.0, 0.0);
+  m.Cq = b.Cq.sparseView(0.0, 0.0);
+  m.Cv = b.Cv.sparseView(0.0, 0.0);
+  m.Cw = b.Cw.sparseView(0.0, 0.0);
+  m.Du = b.Du.sparseView(0.0, 0.0);
+}
+
+HarmonicSolver::~HarmonicSolver() = default;
+
+Eigen::MatrixXcd HarmonicSolver::Solve(double w, const Eigen::MatrixXcd& u) {
+  using cd = std::complex<double>;
+  Impl& m = *impl_;
+  const int nq = b_.nq(), nw = b_.nw();
+  const cd jw(0.0, w);
+  std::vector<Eigen::Triplet<cd>> t;
+  auto add = [&](const SparseMatrixD& a, int r0, int c0, cd s) {
+    for (int k = 0; k < a.outerSize(); ++k)
+      for (SparseMatrixD::InnerIterator it(a, k); it; ++it) t.emplace_back(r0 + it.row(), c0 + it.col(), s * it.value());
+  };
+  add(m.K, 0, 0, 1.0);
+  add(m.M, 0, 0, -w * w);
+  add(m.D, 0, 0, jw);
+  add(m.Fw, 0, nq, -1.0);
+  add(m.Awq, nq, 0, -1.0);
+  add(m.Awv, nq, 0, -jw);
+  add(m.Aw, nq, nq, -1.0);
+  for (int i = 0; i < nw; ++i) t.emplace_back(nq + i, nq + i, jw);
+  Impl::SparseMatrixC P(nq + nw, nq + nw);
+  P.setFromTriplets(t.begin(), t.end());
+  P.makeCompressed();
+  if (!m.analysed) {
+    m.lu.analyzePattern(P);
+    m.analysed = true;
+  }
+  m.lu.factorize(P);
+  if (m.lu.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("harmonic response: singular at {} rad/s", w));
+  const Eigen::MatrixXcd rhs = m.Bu.cast<cd>() * u;
+  const Eigen::MatrixXcd x = m.lu.solve(rhs);
+  const Eigen::MatrixXcd q = x.topRows(nq), ws = x.bottomRows(nw);
+  return m.Cq.cast<cd>() * q + jw * (m.Cv.cast<cd>() * q) + m.Cw.cast<cd>() * ws + m.Du.cast<cd>() * u;
+}
+
+}  // namespace ambsynth

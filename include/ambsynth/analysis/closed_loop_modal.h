@@ -29,7 +29,10 @@
 // modes: the seed's Table 1), and the verdict: stable when no mode in the band
 // has Re(lambda) > 1e-9 |lambda| (undamped structural modes, e.g. of a
 // housing with no damping, are marginal, not unstable: rounding gives their
-// real parts either sign at ~1e-13 |lambda|).
+// real parts either sign at ~1e-13 |lambda|). Unstable retained modes above
+// the band are counted and reported separately (unstable_above_band): they do
+// not enter the verdict, as in the seed's "maximum stable modal frequency",
+// but a harmonic response near them is not a steady state.
 #pragma once
 
 #include <Eigen/Dense>
@@ -56,6 +59,10 @@ struct StabilityMetrics {
   double min_logdec = 0.0;
   double max_stable_freq_hz = 0.0;
   bool stable = true;
+  /// Retained modes above the band that are unstable (not part of the verdict,
+  /// reported so that an engineer sees them), and the lowest such frequency.
+  int unstable_above_band = 0;
+  double lowest_unstable_above_band_hz = 0.0;
 };
 
 struct ClosedLoopModalResult {

@@ -11,6 +11,7 @@
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/analysis/closed_loop_modal.h"
 #include "ambsynth/analysis/frequency_response.h"
+#include "ambsynth/analysis/harmonic_response.h"
 #include "ambsynth/analysis/modal.h"
 
 namespace ambsynth {
@@ -37,6 +38,9 @@ void WriteStabilityCsv(const std::string& path, const std::vector<double>& speed
 void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
 /// frequency_response.csv: input,output,freq_hz,magnitude,phase_deg
 void WritePairResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
+/// harmonic_response.csv, waterfall.csv, voltage_margin.csv, current_margin.csv,
+/// displacement_margin.csv (results/README.md).
+void WriteHarmonicResponseCsvs(const std::string& dir, const HarmonicResponseResult& r);
 /// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone
 void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks);
 

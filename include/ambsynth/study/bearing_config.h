@@ -18,6 +18,7 @@
 //   sensor:       {gain (V/m), bandwidth (Hz)}  for both axes, or
 //   sensor_x / sensor_y: {gain, bandwidth, node, reference_node (number or
 //                 "ground"), angle (default 0 for x, 90 deg for y)}
+//   catcher_clearance: radial clearance of the catcher bearing (displacement margin)
 //   equivalent_pd: {kp, kd (s)}  optional: the ideal-PD reduction used by open-loop
 //                 studies (magnetics/bearing.h); the bearing then becomes a spring.
 //

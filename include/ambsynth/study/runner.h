@@ -39,6 +39,7 @@ struct RunResults {
   double sensitivity_speed = 0.0;
   std::vector<AxisResponse> sensitivity, controller_bode, loop_gain, compliance;
   std::vector<AxisResponse> pair_responses;  ///< analysis frequency_response
+  HarmonicResponseResult harmonic;           ///< analysis harmonic_response
   std::vector<SensitivityPeak> sensitivity_peaks;
 };
 

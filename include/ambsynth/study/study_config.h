@@ -29,7 +29,11 @@
 //     sensitivity:     {speed, frequencies: GRID}            (needs `controllers`)
 //     frequency_response: {speed, frequencies: GRID, pairs: [{input, output}]}
 //                      named signals of system/closed_loop.h (needs `controllers`)
+//     harmonic_response: {speeds: GRID, clearance, zones: [0.3, 0.4, 0.5]}
+//                      imbalance and runout response, waterfall, margins
+//                      (needs `controllers` and `disturbances`)
 //   controllers: [...]  one chain per bearing axis, see study/controller_config.h
+//   disturbances: {imbalance, iso1940, runout}, see study/disturbance_config.h
 //   A speed or stiffness GRID is a list of values or {from, to, points, scale: linear | log}.
 //
 // Node numbers are global and 1-based, body after body in the order listed.
@@ -41,6 +45,8 @@
 
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/analysis/frequency_response.h"
+#include "ambsynth/analysis/harmonic_response.h"
+#include "ambsynth/study/disturbance_config.h"
 #include "ambsynth/control/controller.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
@@ -92,6 +98,11 @@ struct FrequencyResponseSpec {
   std::vector<SignalPair> pairs;    ///< input/output names (system/closed_loop.h)
 };
 
+struct HarmonicResponseSpec {
+  bool enabled = false;
+  HarmonicResponseOptions options;
+};
+
 struct NumericsSpec {
   int modes = 0;
   int check_modes = 0;
@@ -114,6 +125,8 @@ struct Study {
   ClosedLoopAnalysisSpec closed_loop;
   SensitivitySpec sensitivity;
   FrequencyResponseSpec frequency_response;
+  DisturbanceSpec disturbances;
+  HarmonicResponseSpec harmonic_response;
 };
 
 /// Builds the typed study from a merged tree (after overrides).

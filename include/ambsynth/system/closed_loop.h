@@ -38,6 +38,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -123,5 +124,30 @@ void DefaultSignalNodes(const std::vector<BearingSpec>& bearings, std::vector<in
 
 /// Index of a named input/output; -1 if absent.
 int FindSignal(const std::vector<SignalInfo>& list, const std::string& name);
+
+}  // namespace ambsynth
+
+namespace ambsynth {
+
+/// Steady-state harmonic responses of the loop of one speed at frequencies w,
+/// on the second-order form (no first-order linearisation of the structure):
+///   [ K' - w^2 M + j w D        -Fw      ] [q]   [Fu]
+///   [ -(Awq + j w Awv)      j w I - Aw   ] [w] = [Bw] u
+///   y = (Cq + j w Cv) q + Cw w + Du u,
+/// by sparse complex LU (UMFPACK) whose symbolic analysis is done once and
+/// reused for every frequency of this speed.
+class HarmonicSolver {
+ public:
+  explicit HarmonicSolver(const ClosedLoopBlocks& blocks);
+  ~HarmonicSolver();
+  /// Outputs (ny x k) for k complex input phasor vectors (nu x k) at w (rad/s).
+  Eigen::MatrixXcd Solve(double w, const Eigen::MatrixXcd& inputs);
+  const ClosedLoopBlocks& blocks() const { return b_; }
+
+ private:
+  struct Impl;
+  const ClosedLoopBlocks& b_;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace ambsynth

@@ -1,0 +1,171 @@
+#include "ambsynth/analysis/harmonic_response.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "ambsynth/study/disturbance_config.h"
+
+namespace ambsynth {
+
+namespace {
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+using cd = std::complex<double>;
+const char* kAxis[2] = {"x", "y"};
+
+double Major(cd X, cd Y) {
+  const cd j(0.0, 1.0);
+  return 0.5 * (std::abs(X + j * Y) + std::abs(X - j * Y));
+}
+}  // namespace
+
+std::string DisplacementZone(double ratio, const std::array<double, 3>& z) {
+  if (ratio < z[0]) return "A";
+  if (ratio < z[1]) return "B";
+  if (ratio < z[2]) return "C";
+  return "D";
+}
+
+HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const std::vector<ImbalanceSpec>& imbalance,
+                                        const std::vector<RunoutSpec>& runout, const HarmonicResponseOptions& opt) {
+  HarmonicResponseResult res;
+  const auto inputs = ClosedLoopInputs(def.bearings, def.force_nodes);
+  const auto outputs = ClosedLoopOutputs(def.bearings, def.output_nodes);
+  const int nu = static_cast<int>(inputs.size()), ny = static_cast<int>(outputs.size());
+  const int nb = static_cast<int>(def.bearings.size());
+
+  // Sources: name and, per harmonic, the input phasor vector (at unit speed
+  // factor; imbalance scales with Omega^2).
+  struct Source {
+    std::string name;
+    std::map<int, Eigen::VectorXcd> u;  // harmonic -> inputs
+    bool imbalance = false;
+  };
+  std::vector<Source> sources;
+  if (!imbalance.empty()) {
+    Source s;
+    s.name = "imbalance";
+    s.imbalance = true;
+    Eigen::VectorXcd u = Eigen::VectorXcd::Zero(nu);
+    for (const auto& im : imbalance) {
+      const int ix = FindSignal(inputs, fmt::format("force.n{}.x", im.node + 1));
+      const int iy = FindSignal(inputs, fmt::format("force.n{}.y", im.node + 1));
+      if (ix < 0 || iy < 0) throw std::logic_error("harmonic response: no force input at an imbalance node");
+      u(ix) += im.amount * std::polar(1.0, im.phase);
+      u(iy) += im.amount * std::polar(1.0, im.phase - 0.5 * 3.14159265358979323846);
+    }
+    s.u[1] = u;
+    sources.push_back(s);
+  }
+  for (const auto& ro : runout) {
+    const BearingSpec& b = def.bearings.at(ro.bearing);
+    Source s;
+    s.name = "runout:" + b.name;
+    const double th[2] = {b.frame_angle + b.sensor_x.angle, b.frame_angle + b.sensor_y.angle};
+    for (const auto& h : ro.harmonics) {
+      Eigen::VectorXcd u = Eigen::VectorXcd::Zero(nu);
+      for (int a = 0; a < 2; ++a) {
+        const int i = FindSignal(inputs, fmt::format("runout.{}.{}", b.name, kAxis[a]));
+        u(i) = h.amplitude * std::polar(1.0, h.phase - h.order * th[a]);
+      }
+      s.u[h.order] = u;
+    }
+    sources.push_back(s);
+  }
+  std::set<int> harmonics;
+  for (const auto& s : sources)
+    for (const auto& [h, u] : s.u) harmonics.insert(h);
+  res.harmonics = static_cast<int>(harmonics.size());
+  if (sources.empty()) return res;
+
+  // Output indices per bearing axis.
+  auto idx = [&](const std::string& n) {
+    const int i = FindSignal(outputs, n);
+    if (i < 0) throw std::logic_error("harmonic response: no output " + n);
+    return i;
+  };
+
+  for (double w : opt.speeds) {
+    const ClosedLoopBlocks blocks = AssembleClosedLoop(def, w);
+    HarmonicSolver solver(blocks);
+    std::map<int, Eigen::VectorXcd> total;  // harmonic -> combined outputs
+    for (int h : harmonics) {
+      std::vector<int> which;
+      Eigen::MatrixXcd U(nu, 0);
+      for (size_t k = 0; k < sources.size(); ++k) {
+        auto it = sources[k].u.find(h);
+        if (it == sources[k].u.end()) continue;
+        U.conservativeResize(nu, U.cols() + 1);
+        U.col(U.cols() - 1) = it->second * (sources[k].imbalance ? w * w : 1.0);
+        which.push_back(static_cast<int>(k));
+      }
+      const Eigen::MatrixXcd Y = solver.Solve(h * w, U);
+      Eigen::VectorXcd sum = Eigen::VectorXcd::Zero(ny);
+      for (size_t c = 0; c < which.size(); ++c) {
+        sum += Y.col(c);
+        for (int o = 0; o < ny; ++o)
+          res.rows.push_back({w, sources[which[c]].name, h, h * w / kTwoPi, outputs[o].name, Y(o, c)});
+      }
+      total[h] = sum;
+    }
+    // Combined per bearing axis and bearing.
+    for (int bi = 0; bi < nb; ++bi) {
+      const BearingSpec& b = def.bearings[bi];
+      const Actuator act(b.actuator);
+      double disp_peak_axis[2] = {0, 0};
+      for (int a = 0; a < 2; ++a) {
+        const std::string p = b.name + "." + kAxis[a];
+        const int iv = idx("voltage." + p), ii = idx("current." + p), id = idx("disp." + p);
+        double vpeak = 0, vsq = 0, ipeak = 0, dpeak = 0, vmax = -1;
+        int worst = 0;
+        for (const auto& [h, y] : total) {
+          const double v = std::abs(y(iv));
+          res.waterfall.push_back({w, b.name, kAxis[a], h, h * w / kTwoPi, v});
+          vpeak += v;
+          vsq += v * v;
+          if (v > vmax) {
+            vmax = v;
+            worst = h;
+          }
+          ipeak += std::abs(y(ii));
+          dpeak += std::abs(y(id));
+        }
+        disp_peak_axis[a] = dpeak;
+        VoltageMarginRow vr{w, b.name, kAxis[a], vpeak, std::sqrt(0.5 * vsq), b.amplifier.max_voltage,
+                            std::numeric_limits<double>::quiet_NaN(), worst};
+        if (vr.limit > 0) vr.margin = 1.0 - vpeak / vr.limit;
+        res.voltage.push_back(vr);
+        double ilim = 0.0;
+        for (double l : {b.actuator.max_current, b.amplifier.max_current})
+          if (l > 0) ilim = ilim > 0 ? std::min(ilim, l) : l;
+        CurrentMarginRow cr{w, b.name, kAxis[a], b.actuator.bias_current + ipeak, ilim,
+                            std::numeric_limits<double>::quiet_NaN(), act.Ki() * ipeak + act.Ks() * dpeak,
+                            act.LoadCapacity()};
+        if (ilim > 0) cr.current_margin = 1.0 - cr.peak_current / ilim;
+        res.current.push_back(cr);
+      }
+      (void)disp_peak_axis;
+      const double clearance = opt.clearance > 0 ? opt.clearance : b.catcher_clearance;
+      auto orbit_row = [&](const std::string& location, int ox, int oy) {
+        double peak = 0;
+        for (const auto& [h, y] : total) peak += Major(y(ox), y(oy));
+        DisplacementMarginRow dr{w, location, peak, clearance, std::numeric_limits<double>::quiet_NaN(), ""};
+        if (clearance > 0) {
+          dr.ratio = peak / clearance;
+          dr.zone = DisplacementZone(dr.ratio, opt.zones);
+        }
+        res.displacement.push_back(dr);
+      };
+      orbit_row(b.name, idx("disp." + b.name + ".x"), idx("disp." + b.name + ".y"));
+      orbit_row(b.name + ".rotor", idx(fmt::format("node{}.x", b.rotor_node + 1)),
+                idx(fmt::format("node{}.y", b.rotor_node + 1)));
+    }
+  }
+  return res;
+}
+
+}  // namespace ambsynth
