@@ -11,14 +11,16 @@
 # 1192 states (2 x 548 structural + per bearing axis 2 current-loop, 1 sensor and
 # 21 controller states at 20,000 rpm). Analyses: closed-loop Campbell and
 # stability at 21 speeds 0-20,000 rpm, ISO 14839-3 sensitivity, loop gain,
-# dynamic compliance and two named frequency responses at 20,000 rpm.
+# dynamic compliance and two named frequency responses at 20,000 rpm, and the
+# imbalance + runout response (waterfall, voltage and displacement margins) at
+# 101 speeds.
 #
 # The seed ties gains to stiffness by Keff = Kp Gsen GPA KI - |Kpos| (L554-555);
 # the bearing file chooses Gsen = 7874 V/m and GPA = 0.5418 A/V so that Kp = 6
 # gives its 17,977 lb/in (read in lb/in; its "148,256 N/m" cannot hold the rotor
 # against the motor's negative stiffness, see the model file).
 #
-# Run (from the repository root; about 4 s on 2 idle cores):
+# Run (from the repository root; about 7 s on 2 idle cores):
 #   ambsynth run studies/flywheel_baseline.yaml --out /tmp/flywheel_baseline
 #
 # What the seed's exact values give (studies/flywheel_seed002_exact.yaml, the seed's
@@ -56,6 +58,23 @@
 #    compliance.csv (bearing displacement per unit force at the rotor node) and
 #    bode_controller.csv at 20,000 rpm.
 #  - frequency_response.csv: the two named pairs below.
+#  - Above the band: at every speed 18-22 retained modes between 2.75 and 11 kHz
+#    are unstable (stability.csv unstable_above_band, a run warning). They are
+#    outside the verdict by the seed's own criterion (its Table 1 "maximum stable
+#    modal frequency" of 1734-1743 Hz means its loop had unstable modes above that
+#    too), but they are real for this model: the three leads, read as unit-DC-gain
+#    leads, reach a high-frequency gain of 18 x 4 x 6 = 432. A low-pass in the
+#    chain (tried: 1.5-3 kHz, second order) destabilises the rigid modes near
+#    250 Hz instead; fixing this is a design question for the optimisation.
+#  - Disturbance response (101 speeds, imbalance + 23 runout harmonics):
+#    waterfall.csv, voltage_margin.csv, current_margin.csv, displacement_margin.csv.
+#    Peak coil voltage 5647 V at 9600 rpm (20X = 3.2 kHz next to the unstable
+#    3.20 kHz mode above the band: not a physical steady state) and 1301 V at
+#    20,000 rpm (15X), against the 150 V supply: margin -36.6. The orbits stay in
+#    zone A (at most 9 % of the 254 um catcher clearance). Without the notches
+#    (flywheel_baseline_no_notches.yaml): 1757 V peak, 1665 V at 20,000 rpm.
+#    The seed's design stayed within its amplifier's limits; this representative
+#    bearing (14.3 mH coils) with the seed's lead gains does not, by far.
 #  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
 #    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
 study:

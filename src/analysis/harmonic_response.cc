@@ -8,8 +8,6 @@
 #include <map>
 #include <set>
 
-#include "ambsynth/study/disturbance_config.h"
-
 namespace ambsynth {
 
 namespace {
@@ -30,8 +28,10 @@ std::string DisplacementZone(double ratio, const std::array<double, 3>& z) {
   return "D";
 }
 
-HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const std::vector<ImbalanceSpec>& imbalance,
-                                        const std::vector<RunoutSpec>& runout, const HarmonicResponseOptions& opt) {
+HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
+                                        const std::vector<ImbalanceSpec>& imbalance,
+                                        const std::vector<RunoutSpec>& runout,
+                                        const HarmonicResponseOptions& opt) {
   HarmonicResponseResult res;
   const auto inputs = ClosedLoopInputs(def.bearings, def.force_nodes);
   const auto outputs = ClosedLoopOutputs(def.bearings, def.output_nodes);
@@ -54,7 +54,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const s
     for (const auto& im : imbalance) {
       const int ix = FindSignal(inputs, fmt::format("force.n{}.x", im.node + 1));
       const int iy = FindSignal(inputs, fmt::format("force.n{}.y", im.node + 1));
-      if (ix < 0 || iy < 0) throw std::logic_error("harmonic response: no force input at an imbalance node");
+      if (ix < 0 || iy < 0)
+        throw std::logic_error("harmonic response: no force input at an imbalance node");
       u(ix) += im.amount * std::polar(1.0, im.phase);
       u(iy) += im.amount * std::polar(1.0, im.phase - 0.5 * 3.14159265358979323846);
     }
@@ -108,7 +109,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const s
       for (size_t c = 0; c < which.size(); ++c) {
         sum += Y.col(c);
         for (int o = 0; o < ny; ++o)
-          res.rows.push_back({w, sources[which[c]].name, h, h * w / kTwoPi, outputs[o].name, Y(o, c)});
+          res.rows.push_back(
+              {w, sources[which[c]].name, h, h * w / kTwoPi, outputs[o].name, Y(o, c)});
       }
       total[h] = sum;
     }
@@ -135,15 +137,26 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const s
           dpeak += std::abs(y(id));
         }
         disp_peak_axis[a] = dpeak;
-        VoltageMarginRow vr{w, b.name, kAxis[a], vpeak, std::sqrt(0.5 * vsq), b.amplifier.max_voltage,
-                            std::numeric_limits<double>::quiet_NaN(), worst};
+        VoltageMarginRow vr{w,
+                            b.name,
+                            kAxis[a],
+                            vpeak,
+                            std::sqrt(0.5 * vsq),
+                            b.amplifier.max_voltage,
+                            std::numeric_limits<double>::quiet_NaN(),
+                            worst};
         if (vr.limit > 0) vr.margin = 1.0 - vpeak / vr.limit;
         res.voltage.push_back(vr);
         double ilim = 0.0;
         for (double l : {b.actuator.max_current, b.amplifier.max_current})
           if (l > 0) ilim = ilim > 0 ? std::min(ilim, l) : l;
-        CurrentMarginRow cr{w, b.name, kAxis[a], b.actuator.bias_current + ipeak, ilim,
-                            std::numeric_limits<double>::quiet_NaN(), act.Ki() * ipeak + act.Ks() * dpeak,
+        CurrentMarginRow cr{w,
+                            b.name,
+                            kAxis[a],
+                            b.actuator.bias_current + ipeak,
+                            ilim,
+                            std::numeric_limits<double>::quiet_NaN(),
+                            act.Ki() * ipeak + act.Ks() * dpeak,
                             act.LoadCapacity()};
         if (ilim > 0) cr.current_margin = 1.0 - cr.peak_current / ilim;
         res.current.push_back(cr);
@@ -153,7 +166,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const s
       auto orbit_row = [&](const std::string& location, int ox, int oy) {
         double peak = 0;
         for (const auto& [h, y] : total) peak += Major(y(ox), y(oy));
-        DisplacementMarginRow dr{w, location, peak, clearance, std::numeric_limits<double>::quiet_NaN(), ""};
+        DisplacementMarginRow dr{
+            w, location, peak, clearance, std::numeric_limits<double>::quiet_NaN(), ""};
         if (clearance > 0) {
           dr.ratio = peak / clearance;
           dr.zone = DisplacementZone(dr.ratio, opt.zones);

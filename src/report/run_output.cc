@@ -130,7 +130,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
                         {"max_stable_freq_hz", fmax},
                         {"band_hz", res.closed_loop_band_hz},
                         {"unstable_above_band_max", above_max},
-                        {"lowest_unstable_above_band_hz", above_low > 0 ? nlohmann::json(above_low) : nlohmann::json(nullptr)}};
+                        {"lowest_unstable_above_band_hz",
+                         above_low > 0 ? nlohmann::json(above_low) : nlohmann::json(nullptr)}};
       j["closed_loop"] = {{"states", res.closed_loop_states},
                           {"reduced_states", res.closed_loop_reduced_states},
                           {"retained_modes", res.closed_loop_modes},
@@ -166,10 +167,11 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
           rmax = std::max(rmax, d.ratio);
           zone = std::max(zone, d.zone);
         }
-      j["voltage"] = {{"peak_max_V", vmax},
-                      {"margin_min", std::isfinite(mmin) ? nlohmann::json(mmin) : nlohmann::json(nullptr)},
-                      {"at_speed_rpm", RadPerSecToRpm(at)},
-                      {"at", at_where}};
+      j["voltage"] = {
+          {"peak_max_V", vmax},
+          {"margin_min", std::isfinite(mmin) ? nlohmann::json(mmin) : nlohmann::json(nullptr)},
+          {"at_speed_rpm", RadPerSecToRpm(at)},
+          {"at", at_where}};
       j["displacement"] = {{"ratio_max", rmax}, {"zone_worst", zone}};
       j["harmonic_response"] = {{"speeds", study.harmonic_response.options.speeds.size()},
                                 {"harmonics", res.harmonic.harmonics}};

@@ -98,12 +98,11 @@ void WriteStabilityCsv(const std::string& path, const std::vector<double>& speed
       "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,max_stable_freq_hz,stable,"
       "unstable_above_band,lowest_unstable_above_band_hz");
   for (size_t i = 0; i < st.size(); ++i)
-    csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(speeds[i])),
-                         G(st[i].spectral_abscissa), G(st[i].min_damping_ratio),
-                         G(st[i].min_logdec), G(st[i].max_stable_freq_hz),
-                         st[i].stable ? "true" : "false", st[i].unstable_above_band,
-                         st[i].unstable_above_band > 0 ? G(st[i].lowest_unstable_above_band_hz)
-                                                       : std::string()));
+    csv.Line(fmt::format(
+        "{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(speeds[i])), G(st[i].spectral_abscissa),
+        G(st[i].min_damping_ratio), G(st[i].min_logdec), G(st[i].max_stable_freq_hz),
+        st[i].stable ? "true" : "false", st[i].unstable_above_band,
+        st[i].unstable_above_band > 0 ? G(st[i].lowest_unstable_above_band_hz) : std::string()));
 }
 
 void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& r) {
@@ -132,38 +131,42 @@ void WriteHarmonicResponseCsvs(const std::string& dir, const HarmonicResponseRes
     Csv csv(dir + "/harmonic_response.csv");
     csv.Line("speed_rpm,source,harmonic,freq_hz,output,amplitude,phase_deg");
     for (const auto& x : r.rows)
-      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.source, x.harmonic, G(x.freq_hz),
-                           x.output, G(std::abs(x.value)), G(std::arg(x.value) * kDeg)));
+      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.source, x.harmonic,
+                           G(x.freq_hz), x.output, G(std::abs(x.value)),
+                           G(std::arg(x.value) * kDeg)));
   }
   {
     Csv csv(dir + "/waterfall.csv");
     csv.Line("speed_rpm,bearing,axis,harmonic,freq_hz,coil_voltage_V");
     for (const auto& x : r.waterfall)
-      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis, x.harmonic,
-                           G(x.freq_hz), G(x.voltage)));
+      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
+                           x.harmonic, G(x.freq_hz), G(x.voltage)));
   }
   auto opt = [](double v) { return std::isfinite(v) ? G(v) : std::string(); };
   {
     Csv csv(dir + "/voltage_margin.csv");
     csv.Line("speed_rpm,bearing,axis,peak_voltage_V,rms_voltage_V,limit_V,margin,worst_harmonic");
     for (const auto& x : r.voltage)
-      csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis, G(x.peak),
-                           G(x.rms), x.limit > 0 ? G(x.limit) : std::string(), opt(x.margin), x.worst_harmonic));
+      csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
+                           G(x.peak), G(x.rms), x.limit > 0 ? G(x.limit) : std::string(),
+                           opt(x.margin), x.worst_harmonic));
   }
   {
     Csv csv(dir + "/current_margin.csv");
     csv.Line("speed_rpm,bearing,axis,peak_current_A,limit_A,margin,force_demand_N,load_capacity_N");
     for (const auto& x : r.current)
       csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
-                           G(x.peak_current), x.current_limit > 0 ? G(x.current_limit) : std::string(),
+                           G(x.peak_current),
+                           x.current_limit > 0 ? G(x.current_limit) : std::string(),
                            opt(x.current_margin), G(x.force_demand), opt(x.load_capacity)));
   }
   {
     Csv csv(dir + "/displacement_margin.csv");
     csv.Line("speed_rpm,location,peak_um,clearance_um,ratio,zone");
     for (const auto& x : r.displacement)
-      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.location, G(x.peak * 1e6),
-                           x.clearance > 0 ? G(x.clearance * 1e6) : std::string(), opt(x.ratio), x.zone));
+      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.location,
+                           G(x.peak * 1e6), x.clearance > 0 ? G(x.clearance * 1e6) : std::string(),
+                           opt(x.ratio), x.zone));
   }
 }
 

@@ -24,15 +24,17 @@ int SpinningNode(const ConfigNode& v, const std::string& key, const RotorModelSp
                  const std::vector<int>& bodies) {
   const int n = ScalarInt(v, key);
   if (n < 1 || n > static_cast<int>(bodies.size()))
-    throw InputError(v.mark(), fmt::format("node number out of range (the model has nodes 1-{})", bodies.size()),
-                     key, v.scalar());
+    throw InputError(
+        v.mark(), fmt::format("node number out of range (the model has nodes 1-{})", bodies.size()),
+        key, v.scalar());
   const BodySpec& body = m.bodies[bodies[n - 1]];
   if (!body.spinning)
-    throw InputError(v.mark(),
-                     fmt::format("imbalance on node {} of the non-rotating body '{}' (imbalance needs a "
-                                 "spinning body)",
-                                 n, body.name),
-                     key, v.scalar());
+    throw InputError(
+        v.mark(),
+        fmt::format("imbalance on node {} of the non-rotating body '{}' (imbalance needs a "
+                    "spinning body)",
+                    n, body.name),
+        key, v.scalar());
   return n - 1;
 }
 
@@ -49,7 +51,8 @@ DisturbanceSpec ParseDisturbances(const ConfigNode& node, const RotorModelSpec& 
       ImbalanceSpec s;
       s.node = SpinningNode(ir.RequiredNode("node"), "node", model, bodies);
       if (ir.Has("amount") == (ir.Has("mass") || ir.Has("eccentricity")))
-        throw InputError(item.mark(), "imbalance: give 'amount' (kg m) or 'mass' and 'eccentricity'", "amount");
+        throw InputError(item.mark(),
+                         "imbalance: give 'amount' (kg m) or 'mass' and 'eccentricity'", "amount");
       if (ir.Has("amount")) {
         s.amount = ir.Quantity("amount", dim::MassLength());
         if (s.amount < 0) ir.Fail("amount", "must not be negative");
@@ -77,11 +80,13 @@ DisturbanceSpec ParseDisturbances(const ConfigNode& node, const RotorModelSpec& 
     if (const ConfigNode* p = ir.Node("phases")) {
       const auto& items = RequireSeq(*p, "phases").items();
       if (items.size() != planes.size()) ir.Fail("phases", "give one phase per plane");
-      for (size_t i = 0; i < items.size(); ++i) phases[i] = ScalarQuantity(items[i], "phases", dim::None());
+      for (size_t i = 0; i < items.size(); ++i)
+        phases[i] = ScalarQuantity(items[i], "phases", dim::None());
     }
     ir.Finish();
     const double per_plane = mass * grade / wmax / static_cast<double>(planes.size());
-    for (size_t i = 0; i < planes.size(); ++i) d.imbalance.push_back({planes[i], per_plane, phases[i]});
+    for (size_t i = 0; i < planes.size(); ++i)
+      d.imbalance.push_back({planes[i], per_plane, phases[i]});
   }
   if (const ConfigNode* n = r.Node("runout")) {
     std::vector<std::string> names;
@@ -95,14 +100,16 @@ DisturbanceSpec ParseDisturbances(const ConfigNode& node, const RotorModelSpec& 
         auto it = std::find(names.begin(), names.end(), s);
         if (it == names.end()) {
           const std::string hint = ClosestMatch(s, names);
-          throw InputError(v.mark(),
-                           fmt::format("runout: no bearing of that name{}",
-                                       hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
-                           "bearings", s);
+          throw InputError(
+              v.mark(),
+              fmt::format("runout: no bearing of that name{}",
+                          hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
+              "bearings", s);
         }
         const int b = static_cast<int>(it - names.begin());
         if (!seen.insert(b).second)
-          throw InputError(v.mark(), "runout: this bearing already has a runout table", "bearings", s);
+          throw InputError(v.mark(), "runout: this bearing already has a runout table", "bearings",
+                           s);
         which.push_back(b);
       }
       std::vector<RunoutHarmonic> hs;
@@ -113,7 +120,8 @@ DisturbanceSpec ParseDisturbances(const ConfigNode& node, const RotorModelSpec& 
         const ConfigNode& on = hr.RequiredNode("order");
         rh.order = ScalarInt(on, "order");
         if (rh.order <= 0)
-          throw InputError(on.mark(), "runout: a harmonic order must be a positive integer", "order", on.scalar());
+          throw InputError(on.mark(), "runout: a harmonic order must be a positive integer",
+                           "order", on.scalar());
         if (!orders.insert(rh.order).second)
           throw InputError(on.mark(), "runout: harmonic order given twice", "order", on.scalar());
         rh.amplitude = hr.Quantity("amplitude", dim::Length());

@@ -173,11 +173,13 @@ RunResults RunAnalyses(const Study& study) {
                                 : st.lowest_unstable_above_band_hz;
           }
         if (speeds_with > 0)
-          out.warnings.push_back(fmt::format(
-              "closed loop: at {} of {} speeds, retained modes above the {:.0f} Hz stability band are "
-              "unstable (lowest at {:.0f} Hz); they are outside the verdict, but harmonic responses near "
-              "them are not steady states",
-              speeds_with, out.stability.size(), out.closed_loop_band_hz, lowest));
+          out.warnings.push_back(
+              fmt::format("closed loop: at {} of {} speeds, retained modes above the {:.0f} Hz "
+                          "stability band are "
+                          "unstable (lowest at {:.0f} Hz); they are outside the verdict, but "
+                          "harmonic responses near "
+                          "them are not steady states",
+                          speeds_with, out.stability.size(), out.closed_loop_band_hz, lowest));
       }
       out.closed_campbell =
           TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
@@ -202,8 +204,8 @@ RunResults RunAnalyses(const Study& study) {
       out.analyses.push_back("sensitivity");
     }
     if (study.harmonic_response.enabled) {
-      out.harmonic = HarmonicResponse(setup.def, study.disturbances.imbalance, study.disturbances.runout,
-                                      study.harmonic_response.options);
+      out.harmonic = HarmonicResponse(setup.def, study.disturbances.imbalance,
+                                      study.disturbances.runout, study.harmonic_response.options);
       out.analyses.push_back("harmonic_response");
     }
     if (study.frequency_response.enabled) {

@@ -521,7 +521,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     MapReader c(*n, "analyses.harmonic_response");
     HarmonicResponseOptions& o = st.harmonic_response.options;
     st.harmonic_response.enabled = true;
-    o.speeds = ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(), "analyses.harmonic_response");
+    o.speeds = ParseGrid(c.RequiredNode("speeds"), "speeds", dim::Frequency(),
+                         "analyses.harmonic_response");
     if (o.speeds.front() < 0) c.Fail("speeds", "speeds must not be negative");
     if (c.Has("clearance")) {
       o.clearance = c.Quantity("clearance", dim::Length());
@@ -533,7 +534,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       for (int i = 0; i < 3; ++i) {
         o.zones[i] = ScalarQuantity(items[i], "zones", dim::None());
         if (!(o.zones[i] > 0) || (i > 0 && !(o.zones[i] > o.zones[i - 1])))
-          throw InputError(items[i].mark(), "zones must be positive and ascending", "zones", items[i].scalar());
+          throw InputError(items[i].mark(), "zones must be positive and ascending", "zones",
+                           items[i].scalar());
       }
     }
     c.Finish();
@@ -548,16 +550,18 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (st.harmonic_response.enabled) {
     const SourceMark* km = an.KeyMark("harmonic_response");
     if (st.disturbances.empty())
-      throw InputError(km ? *km : an.mark(), "analyses.harmonic_response needs `disturbances` (imbalance or runout)",
+      throw InputError(km ? *km : an.mark(),
+                       "analyses.harmonic_response needs `disturbances` (imbalance or runout)",
                        "harmonic_response");
     if (st.harmonic_response.options.clearance <= 0)
       for (const auto& b : st.bearings)
         if (!(b.catcher_clearance > 0))
-          throw InputError(km ? *km : an.mark(),
-                           fmt::format("analyses.harmonic_response: bearing '{}' has no catcher_clearance; give "
-                                       "one there or `clearance` here",
-                                       b.name),
-                           "harmonic_response");
+          throw InputError(
+              km ? *km : an.mark(),
+              fmt::format("analyses.harmonic_response: bearing '{}' has no catcher_clearance; give "
+                          "one there or `clearance` here",
+                          b.name),
+              "harmonic_response");
   }
   if (fr_node) {
     MapReader c(*fr_node, "analyses.frequency_response");
@@ -595,7 +599,8 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     if (f.pairs.empty()) c.Fail("pairs", "list at least one {input, output} pair");
     c.Finish();
   }
-  for (const char* key : {"closed_loop", "sensitivity", "frequency_response", "harmonic_response"}) {
+  for (const char* key :
+       {"closed_loop", "sensitivity", "frequency_response", "harmonic_response"}) {
     if (an.Find(key) && st.controllers.empty()) {
       const SourceMark* km = an.KeyMark(key);
       throw InputError(km ? *km : an.mark(),
@@ -619,10 +624,11 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   }
   if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled && !st.closed_loop.enabled &&
       !st.sensitivity.enabled && !st.frequency_response.enabled && !st.harmonic_response.enabled)
-    throw InputError(an.mark(),
-                     "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop, sensitivity, "
-                     "frequency_response or harmonic_response)",
-                     "analyses");
+    throw InputError(
+        an.mark(),
+        "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop, sensitivity, "
+        "frequency_response or harmonic_response)",
+        "analyses");
   r.Finish();
   return st;
 }

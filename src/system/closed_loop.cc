@@ -455,7 +455,7 @@ namespace ambsynth {
 struct HarmonicSolver::Impl {
   using SparseMatrixC = Eigen::SparseMatrix<std::complex<double>>;
   SparseMatrixD K, M, D, Fw, Aw, Awq, Awv;  // sparse copies
-  SparseMatrixD Bu;                          // stacked [Fu; Bw]
+  SparseMatrixD Bu;                         // stacked [Fu; Bw]
   Eigen::SparseMatrix<double> Cq, Cv, Cw, Du;
   Eigen::UmfPackLU<SparseMatrixC> lu;
   bool analysed = false;
@@ -491,7 +491,8 @@ Eigen::MatrixXcd HarmonicSolver::Solve(double w, const Eigen::MatrixXcd& u) {
   std::vector<Eigen::Triplet<cd>> t;
   auto add = [&](const SparseMatrixD& a, int r0, int c0, cd s) {
     for (int k = 0; k < a.outerSize(); ++k)
-      for (SparseMatrixD::InnerIterator it(a, k); it; ++it) t.emplace_back(r0 + it.row(), c0 + it.col(), s * it.value());
+      for (SparseMatrixD::InnerIterator it(a, k); it; ++it)
+        t.emplace_back(r0 + it.row(), c0 + it.col(), s * it.value());
   };
   add(m.K, 0, 0, 1.0);
   add(m.M, 0, 0, -w * w);
@@ -514,7 +515,8 @@ Eigen::MatrixXcd HarmonicSolver::Solve(double w, const Eigen::MatrixXcd& u) {
   const Eigen::MatrixXcd rhs = m.Bu.cast<cd>() * u;
   const Eigen::MatrixXcd x = m.lu.solve(rhs);
   const Eigen::MatrixXcd q = x.topRows(nq), ws = x.bottomRows(nw);
-  return m.Cq.cast<cd>() * q + jw * (m.Cv.cast<cd>() * q) + m.Cw.cast<cd>() * ws + m.Du.cast<cd>() * u;
+  return m.Cq.cast<cd>() * q + jw * (m.Cv.cast<cd>() * q) + m.Cw.cast<cd>() * ws +
+         m.Du.cast<cd>() * u;
 }
 
 }  // namespace ambsynth

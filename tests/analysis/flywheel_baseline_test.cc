@@ -4,6 +4,8 @@
 // on, L573-578) and representative-model golden values labelled as such.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ambsynth/core/units.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
@@ -45,6 +47,27 @@ TEST(FlywheelBaseline, StableOverTheSpeedRangeWithOver1000States) {
   for (const auto& m : res.closed_campbell.points.back().modes)
     controller_modes += m.label != "structure";
   EXPECT_GT(controller_modes, 0);  // notch and filter poles are reported, labelled
+
+  // Above the band the loop has unstable modes at every speed (study header);
+  // representative-model golden value: the lowest near 2.75 kHz.
+  for (const auto& s : res.stability) EXPECT_GT(s.unstable_above_band, 0);
+
+  // Disturbance response: 101 speeds x 23 harmonics (imbalance at 1X with the
+  // runout's 1X) x 4 bearing axes in the waterfall.
+  EXPECT_EQ(res.harmonic.harmonics, 23);
+  EXPECT_EQ(res.harmonic.waterfall.size(), 101u * 23u * 4u);
+  EXPECT_EQ(res.harmonic.voltage.size(), 101u * 4u);
+  EXPECT_EQ(res.harmonic.displacement.size(), 101u * 4u);
+  // Representative-model golden values (study header): at 20,000 rpm the left
+  // bearing's x coil sees 1300.9 V worst-case peak, dominated by 15X; orbits in zone A.
+  for (const auto& v : res.harmonic.voltage)
+    if (std::abs(RadPerSecToRpm(v.speed) - 20000.0) < 1e-6 && v.bearing == "brg_left" &&
+        v.axis == "x") {
+      EXPECT_NEAR(v.peak, 1300.9, 0.5);
+      EXPECT_EQ(v.worst_harmonic, 15);
+      EXPECT_NEAR(v.margin, 1.0 - v.peak / 150.0, 1e-12);
+    }
+  for (const auto& d : res.harmonic.displacement) EXPECT_EQ(d.zone, "A") << d.location;
 
   // The verdicts do not change between two reduction levels (107 and 160 modes).
   ClosedLoopSetup setup = MakeClosedLoopSetup(st);

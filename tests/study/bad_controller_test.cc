@@ -27,6 +27,7 @@ struct Case {
   int line;
   std::string old_text, new_text;
   std::string message, key, value;
+  int error_line = 0;  ///< 0: the mutated line
 };
 
 std::vector<Case> Cases() {
@@ -55,6 +56,20 @@ std::vector<Case> Cases() {
        "z"},
       {"BandZero", 28, "band: 2000 Hz", "band: 0 Hz", "must be positive", "band", "0 Hz"},
       {"BandNegative", 28, "band: 2000 Hz", "band: -5 Hz", "must be positive", "band", "-5 Hz"},
+      {"ImbalanceOnNonRotatingBody", 5, "spinning: true", "spinning: false", "non-rotating body",
+       "node", "3", 32},
+      {"ImbalanceNodeMissing", 32, "node: 3,", "node: 7,", "node number out of range", "node", "7"},
+      {"RunoutOrderZero", 36, "order: 1,", "order: 0,", "positive integer", "order", "0"},
+      {"RunoutOrderNegative", 37, "order: 2,", "order: -2,", "positive integer", "order", "-2"},
+      {"RunoutOrderDuplicated", 37, "order: 2,", "order: 1,", "given twice", "order", "1"},
+      {"RunoutAmplitudeNegative", 37, "amplitude: 0.5 um", "amplitude: -0.5 um",
+       "must not be negative", "amplitude", "-0.5 um"},
+      {"ClearanceZero", 29, "clearance: 0.25 mm", "clearance: 0 mm", "must be positive",
+       "clearance", "0 mm"},
+      {"ClearanceNegative", 29, "clearance: 0.25 mm", "clearance: -1 mm", "must be positive",
+       "clearance", "-1 mm"},
+      {"RunoutOnMissingBearing", 34, "bearings: [left]", "bearings: [lft]", "did you mean 'left'",
+       "bearings", "lft"},
   };
 }
 
@@ -97,7 +112,8 @@ TEST_P(BadController, ValidateAndRunExitWithCode2AndWriteNothing) {
   const std::string study = dir.Write("study.yaml", Mutate(c));
   const auto v = RunCli("validate " + Quote(study));
   EXPECT_EQ(v.exit_code, 2) << v.err;
-  const std::string prefix = study + ":" + std::to_string(c.line) + ":";
+  const std::string prefix =
+      study + ":" + std::to_string(c.error_line ? c.error_line : c.line) + ":";
   EXPECT_NE(v.err.find(prefix), std::string::npos) << "expected " << prefix << " in: " << v.err;
   EXPECT_NE(v.err.find(": error: "), std::string::npos) << v.err;
   EXPECT_NE(v.err.find(c.message), std::string::npos)
@@ -130,24 +146,37 @@ TEST(BadControllerBase, IsValidAndRuns) {
 TEST(BadControllerBase, FrequencyResponsePairs) {
   TempDir dir;
   dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
-  const std::string base = ReadText(SourcePath("tests/study/data/bad_controller_base.yaml"));
+  // Insert the analysis after line 29 (inside `analyses`).
+  auto with = [&](const std::string& block) {
+    std::istringstream in(ReadText(SourcePath("tests/study/data/bad_controller_base.yaml")));
+    std::string line, out;
+    int n = 0;
+    while (std::getline(in, line)) {
+      out += line + "\n";
+      if (++n == 29) out += block;
+    }
+    return out;
+  };
   const std::string bad = dir.Write(
       "bad.yaml",
-      base + "  frequency_response:\n    pairs: [{input: force.n1.x, output: node1.xx}]\n");
+      with("  frequency_response:\n    pairs: [{input: force.n1.x, output: node1.xx}]\n"));
   const auto v = RunCli("validate " + Quote(bad));
   EXPECT_EQ(v.exit_code, 2);
-  EXPECT_NE(v.err.find(bad + ":30:"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find(bad + ":31:"), std::string::npos) << v.err;
   EXPECT_NE(v.err.find("did you mean 'node1.x'"), std::string::npos) << v.err;
   EXPECT_NE(v.err.find("value 'node1.xx'"), std::string::npos) << v.err;
   const std::string good =
-      dir.Write("good.yaml", base +
-                                 "  frequency_response:\n    frequencies: [10 Hz, 100 Hz]\n"
-                                 "    pairs: [{input: force.n1.x, output: node1.x}]\n");
+      dir.Write("good.yaml", with("  frequency_response:\n    frequencies: [10 Hz, 100 Hz]\n"
+                                  "    pairs: [{input: force.n1.x, output: node1.x}]\n"));
   const auto r = RunCli("run " + Quote(good) + " --out " + Quote(dir.File("run")));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = ReadText(dir.File("run/frequency_response.csv"));
   EXPECT_EQ(csv.rfind("input,output,freq_hz,magnitude,phase_deg\nforce.n1.x,node1.x,10,", 0), 0u)
       << csv;
+  // The base's harmonic response wrote its tables.
+  for (const char* f : {"harmonic_response.csv", "waterfall.csv", "voltage_margin.csv",
+                        "current_margin.csv", "displacement_margin.csv"})
+    EXPECT_TRUE(fs::exists(dir.File(std::string("run/") + f))) << f;
 }
 
 // A bearing axis without a chain is an error at the controllers list.

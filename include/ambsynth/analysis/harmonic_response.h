@@ -32,12 +32,28 @@
 
 namespace ambsynth {
 
-struct ImbalanceSpec;
-struct RunoutSpec;
+// Disturbances (configured in study/disturbance_config.h, which states the
+// conventions).
+struct ImbalanceSpec {
+  int node = -1;        ///< 0-based
+  double amount = 0.0;  ///< kg m
+  double phase = 0.0;   ///< rad
+};
+
+struct RunoutHarmonic {
+  int order = 1;
+  double amplitude = 0.0;  ///< m
+  double phase = 0.0;      ///< rad
+};
+
+struct RunoutSpec {
+  int bearing = -1;  ///< index into the study's bearings
+  std::vector<RunoutHarmonic> harmonics;
+};
 
 struct HarmonicResponseOptions {
-  std::vector<double> speeds;            ///< rad/s (> 0)
-  double clearance = 0.0;                ///< m; 0: each bearing's catcher_clearance
+  std::vector<double> speeds;  ///< rad/s (> 0)
+  double clearance = 0.0;      ///< m; 0: each bearing's catcher_clearance
   std::array<double, 3> zones{0.3, 0.4, 0.5};
 };
 
@@ -62,7 +78,7 @@ struct VoltageMarginRow {
   double speed = 0.0;
   std::string bearing, axis;
   double peak = 0.0, rms = 0.0, limit = 0.0, margin = 0.0;  ///< limit 0 / margin NaN: no limit
-  int worst_harmonic = 0;  ///< harmonic with the largest amplitude
+  int worst_harmonic = 0;                                   ///< harmonic with the largest amplitude
 };
 
 struct CurrentMarginRow {
@@ -92,7 +108,9 @@ struct HarmonicResponseResult {
 std::string DisplacementZone(double ratio, const std::array<double, 3>& zones);
 
 /// The responses of `def` (its force_nodes must include the imbalance nodes).
-HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def, const std::vector<ImbalanceSpec>& imbalance,
-                                        const std::vector<RunoutSpec>& runout, const HarmonicResponseOptions& options);
+HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
+                                        const std::vector<ImbalanceSpec>& imbalance,
+                                        const std::vector<RunoutSpec>& runout,
+                                        const HarmonicResponseOptions& options);
 
 }  // namespace ambsynth

@@ -85,7 +85,8 @@ struct BearingSpec {
   AmplifierSpec amplifier;
   SensorSpec sensor_x, sensor_y;
   std::optional<EquivalentPd> equivalent_pd;
-  double catcher_clearance = 0.0;  ///< m, radial clearance of the catcher (backup) bearing; 0: not given
+  double catcher_clearance =
+      0.0;  ///< m, radial clearance of the catcher (backup) bearing; 0: not given
 };
 
 /// k_eq (N/m) and c_eq (N s/m) of the equivalent PD law (see header).

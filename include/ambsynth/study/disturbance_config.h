@@ -30,28 +30,12 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/analysis/harmonic_response.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/config_tree.h"
 
 namespace ambsynth {
-
-struct ImbalanceSpec {
-  int node = -1;        ///< 0-based
-  double amount = 0.0;  ///< kg m
-  double phase = 0.0;   ///< rad
-};
-
-struct RunoutHarmonic {
-  int order = 1;
-  double amplitude = 0.0;  ///< m
-  double phase = 0.0;      ///< rad
-};
-
-struct RunoutSpec {
-  int bearing = -1;  ///< index into the study's bearings
-  std::vector<RunoutHarmonic> harmonics;
-};
 
 struct DisturbanceSpec {
   std::vector<ImbalanceSpec> imbalance;

@@ -46,11 +46,11 @@
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/analysis/frequency_response.h"
 #include "ambsynth/analysis/harmonic_response.h"
-#include "ambsynth/study/disturbance_config.h"
 #include "ambsynth/control/controller.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/config_tree.h"
+#include "ambsynth/study/disturbance_config.h"
 
 namespace ambsynth {
 

@@ -26,3 +26,12 @@ controllers:
       - {name: f8000, centre: 8000 rad/s, q: 10}
 analyses:
   closed_loop: {speeds: [0 rpm, 10000 rpm], band: 2000 Hz}
+  harmonic_response: {speeds: [1000 rpm, 5000 rpm], clearance: 0.25 mm}
+disturbances:
+  imbalance:
+    - {node: 3, amount: 1e-5 kg*m, phase: 0 deg}
+  runout:
+    - bearings: [left]
+      harmonics:
+        - {order: 1, amplitude: 1 um, phase: 0 deg}
+        - {order: 2, amplitude: 0.5 um, phase: 30 deg}

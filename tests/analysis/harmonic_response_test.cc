@@ -1,0 +1,213 @@
+// Harmonic (disturbance) response on the analytic rigid-mass rig of
+// tests/system/closed_loop_test.cc: one node of mass m on one bearing (two
+// identical axes), coil current loop with back-EMF, first-order sensor, P + D
+// chain. Closed forms per axis (written out by hand):
+//   X = F / (m s^2 - Ks - Ki [Kpa ga C Hs / (L s + Kpa) - Kb L s^2 / ((L s + R)(L s + Kpa))])
+//   I = Kpa ga C Hs X / (L s + Kpa) - Kb L s^2 X / ((L s + R)(L s + Kpa))
+//   V = R I + L s I + Kb s X       (control-coil voltage)
+// with C = -(P + D) (u / y), Hs = Gs ws / (s + ws), s = j Omega, and the
+// imbalance force F_x = U Omega^2 e^{j phase}, F_y = -j F_x (forward).
+// Runout r enters the sensor: Y_sensor = Hs (X + r), so X = Ki Kpa ga C Hs r / ((L s + Kpa) D(s)).
+#include "ambsynth/analysis/harmonic_response.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "ambsynth/control/blocks.h"
+#include "ambsynth/system/closed_loop.h"
+
+namespace ambsynth {
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Rig {
+  double m = 5.0;
+  ClosedLoopDefinition def;
+  ControllerSpec ctrl;
+  double Ki, Ks, L, R, Kpa, ga, Kb, Gs, ws;
+};
+
+Rig MakeRig() {
+  Rig r;
+  BearingSpec b;
+  b.name = "brg";
+  b.rotor_node = 0;
+  b.actuator.turns = 120;
+  b.actuator.gap = 0.5e-3;
+  b.actuator.pole_area = 3e-4;
+  b.actuator.pole_angle = 22.5 * kPi / 180;
+  b.actuator.bias_current = 2.0;
+  b.actuator.winding.resistance = 0.8;
+  b.amplifier.gain = 0.6;
+  b.amplifier.bandwidth_hz = 1500.0;
+  b.amplifier.max_voltage = 60.0;
+  b.sensor_x.gain = 8000.0;
+  b.sensor_x.bandwidth_hz = 5000.0;
+  b.sensor_y = b.sensor_x;
+  b.sensor_y.angle = 0.5 * kPi;
+  b.catcher_clearance = 0.25e-3;
+  r.ctrl.kp = 3.0;
+  r.ctrl.tau_p = 1.0 / (2 * kPi * 1000.0);
+  r.ctrl.kd = 0.004;
+  r.ctrl.tau_d = 1.0 / (2 * kPi * 1500.0);
+  ClosedLoopDefinition& d = r.def;
+  d.M = SparseMatrixD(2, 2);
+  d.M.insert(0, 0) = r.m;
+  d.M.insert(1, 1) = r.m;
+  d.K = SparseMatrixD(2, 2);
+  d.C = SparseMatrixD(2, 2);
+  d.G = SparseMatrixD(2, 2);
+  d.free_index = {0, 1, -1, -1};
+  d.bearings = {b};
+  d.controllers = {r.ctrl, r.ctrl};
+  d.force_nodes = {0};
+  d.output_nodes = {0};
+  d.nodes = 1;
+  const Actuator act(b.actuator);
+  const Amplifier amp(b.amplifier, act.Resistance(), act.Inductance());
+  r.Ki = act.Ki();
+  r.Ks = act.Ks();
+  r.L = act.Inductance();
+  r.R = act.Resistance();
+  r.Kpa = amp.LoopGain();
+  r.ga = b.amplifier.gain;
+  r.Kb = act.BackEmfCoefficient();
+  r.Gs = b.sensor_x.gain;
+  r.ws = 2 * kPi * b.sensor_x.bandwidth_hz;
+  return r;
+}
+
+struct Closed {
+  cd X, I, V;
+};
+
+// Response to a force phasor F (imbalance) or a runout phasor r at s = j w.
+Closed ClosedForm(const Rig& r, double w, cd F, cd runout) {
+  const cd s(0.0, w);
+  const cd Hs = r.Gs * r.ws / (s + r.ws);
+  const cd C =
+      -(ProportionalTf(r.ctrl.kp, r.ctrl.tau_p, s) + DerivativeTf(r.ctrl.kd, r.ctrl.tau_d, s));
+  const cd a = r.Kpa * r.ga * C * Hs / (r.L * s + r.Kpa);  // I per (X + r)
+  const cd b =
+      r.Kb * r.L * s * s / ((r.L * s + r.R) * (r.L * s + r.Kpa));  // back-EMF current per X
+  const cd D = r.m * s * s - r.Ks - r.Ki * (a - b);
+  Closed c;
+  c.X = (F + r.Ki * a * runout) / D;
+  c.I = a * (c.X + runout) - b * c.X;
+  c.V = r.R * c.I + r.L * s * c.I + r.Kb * s * c.X;
+  return c;
+}
+
+cd Find(const HarmonicResponseResult& res, double w, const std::string& source, int h,
+        const std::string& out) {
+  for (const auto& row : res.rows)
+    if (row.speed == w && row.source == source && row.harmonic == h && row.output == out)
+      return row.value;
+  ADD_FAILURE() << "no row " << source << " " << h << " " << out;
+  return 0.0;
+}
+
+double Rel(cd a, cd b) { return std::abs(a - b) / std::abs(b); }
+
+TEST(HarmonicResponse, ImbalanceMatchesClosedForm) {
+  const Rig r = MakeRig();
+  const double U = 2e-5, phase = 0.3;
+  HarmonicResponseOptions o;
+  for (double rpm : {600.0, 3000.0, 9000.0, 24000.0, 60000.0})
+    o.speeds.push_back(rpm * 2 * kPi / 60);
+  const auto res = HarmonicResponse(r.def, {{0, U, phase}}, {}, o);
+  for (double w : o.speeds) {
+    const cd Fx = U * w * w * std::polar(1.0, phase), Fy = -cd(0, 1) * Fx;
+    const Closed cx = ClosedForm(r, w, Fx, 0.0), cy = ClosedForm(r, w, Fy, 0.0);
+    EXPECT_LT(Rel(Find(res, w, "imbalance", 1, "disp.brg.x"), cx.X), 1e-8) << w;
+    EXPECT_LT(Rel(Find(res, w, "imbalance", 1, "node1.y"), cy.X), 1e-8) << w;
+    EXPECT_LT(Rel(Find(res, w, "imbalance", 1, "current.brg.x"), cx.I), 1e-8) << w;
+    EXPECT_LT(Rel(Find(res, w, "imbalance", 1, "voltage.brg.x"), cx.V), 1e-8) << w;
+    EXPECT_LT(Rel(Find(res, w, "imbalance", 1, "voltage.brg.y"), cy.V), 1e-8) << w;
+  }
+  // Margins: one harmonic, so peak = |V|, RMS = |V| / sqrt 2; orbit circular
+  // (forward), major semi-axis |X|.
+  const double w = o.speeds[2];
+  const Closed cx = ClosedForm(r, w, U * w * w * std::polar(1.0, phase), 0.0);
+  for (const auto& v : res.voltage)
+    if (v.speed == w) {
+      EXPECT_NEAR(v.peak, std::abs(cx.V), 1e-8 * std::abs(cx.V));
+      EXPECT_NEAR(v.rms, std::abs(cx.V) / std::sqrt(2.0), 1e-8 * std::abs(cx.V));
+      EXPECT_NEAR(v.margin, 1.0 - std::abs(cx.V) / 60.0, 1e-8);
+    }
+  for (const auto& d : res.displacement)
+    if (d.speed == w && d.location == "brg") {
+      EXPECT_NEAR(d.peak, std::abs(cx.X), 1e-8 * std::abs(cx.X));
+      EXPECT_NEAR(d.ratio, std::abs(cx.X) / 0.25e-3, 1e-8);
+      EXPECT_EQ(d.zone, DisplacementZone(d.ratio, o.zones));
+    }
+}
+
+TEST(HarmonicResponse, RunoutMatchesClosedFormAndSensorAngleConvention) {
+  const Rig r = MakeRig();
+  RunoutSpec ro{0, {{1, 1e-6, 0.2}, {2, 0.5e-6, -1.0}, {5, 0.3e-6, 2.0}}};
+  HarmonicResponseOptions o;
+  o.speeds = {2 * kPi * 50.0, 2 * kPi * 200.0};
+  const auto res = HarmonicResponse(r.def, {}, {ro}, o);
+  for (double w : o.speeds)
+    for (const auto& h : ro.harmonics) {
+      // x sensor at 0 deg sees amplitude e^{j phase}; y sensor at 90 deg sees it
+      // delayed by h * 90 deg (disturbance_config.h).
+      const cd rx = h.amplitude * std::polar(1.0, h.phase);
+      const cd ry = h.amplitude * std::polar(1.0, h.phase - h.order * 0.5 * kPi);
+      const Closed cx = ClosedForm(r, h.order * w, 0.0, rx),
+                   cy = ClosedForm(r, h.order * w, 0.0, ry);
+      EXPECT_LT(Rel(Find(res, w, "runout:brg", h.order, "disp.brg.x"), cx.X), 1e-8);
+      EXPECT_LT(Rel(Find(res, w, "runout:brg", h.order, "disp.brg.y"), cy.X), 1e-8);
+      EXPECT_LT(Rel(Find(res, w, "runout:brg", h.order, "voltage.brg.x"), cx.V), 1e-8);
+      // Isotropic rig: y = x delayed by h * 90 deg exactly.
+      const cd ratio = Find(res, w, "runout:brg", h.order, "disp.brg.y") /
+                       Find(res, w, "runout:brg", h.order, "disp.brg.x");
+      EXPECT_LT(std::abs(ratio - std::polar(1.0, -h.order * 0.5 * kPi)), 1e-12);
+    }
+  EXPECT_EQ(res.harmonics, 3);
+  EXPECT_EQ(res.waterfall.size(), 2u * 2u * 3u);  // speeds x axes x harmonics
+}
+
+TEST(HarmonicResponse, SuperpositionScalingAndPhase) {
+  const Rig r = MakeRig();
+  HarmonicResponseOptions o;
+  o.speeds = {2 * kPi * 80.0};
+  const double w = o.speeds[0];
+  const auto a = HarmonicResponse(r.def, {{0, 1e-5, 0.0}}, {}, o);
+  const auto b = HarmonicResponse(r.def, {{0, 2e-5, 0.0}}, {}, o);
+  const auto c = HarmonicResponse(r.def, {{0, 1e-5, 0.7}}, {}, o);
+  const RunoutSpec ro{0, {{1, 1e-6, 0.4}}};
+  const auto d = HarmonicResponse(r.def, {}, {ro}, o);
+  const auto e = HarmonicResponse(r.def, {{0, 1e-5, 0.0}}, {ro}, o);
+  for (const char* out : {"disp.brg.x", "current.brg.y", "voltage.brg.x"}) {
+    const cd ya = Find(a, w, "imbalance", 1, out);
+    // Doubling the imbalance doubles the response.
+    EXPECT_LT(std::abs(Find(b, w, "imbalance", 1, out) - 2.0 * ya), 1e-12 * std::abs(ya));
+    // Rotating its phase rotates the response phase.
+    EXPECT_LT(std::abs(Find(c, w, "imbalance", 1, out) - ya * std::polar(1.0, 0.7)),
+              1e-12 * std::abs(ya));
+  }
+  // Imbalance and runout add: the combined 1X voltage of e is |V_imb + V_runout|.
+  const cd vi = Find(a, w, "imbalance", 1, "voltage.brg.x"),
+           vr = Find(d, w, "runout:brg", 1, "voltage.brg.x");
+  double combined = -1;
+  for (const auto& row : e.waterfall)
+    if (row.axis == "x" && row.harmonic == 1) combined = row.voltage;
+  EXPECT_NEAR(combined, std::abs(vi + vr), 1e-10 * std::abs(vi + vr));
+}
+
+TEST(HarmonicResponse, DisplacementZones) {
+  const std::array<double, 3> z{0.3, 0.4, 0.5};
+  EXPECT_EQ(DisplacementZone(0.29, z), "A");
+  EXPECT_EQ(DisplacementZone(0.3, z), "B");
+  EXPECT_EQ(DisplacementZone(0.45, z), "C");
+  EXPECT_EQ(DisplacementZone(0.5, z), "D");
+}
+
+}  // namespace
+}  // namespace ambsynth
