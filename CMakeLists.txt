@@ -29,6 +29,8 @@ find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATHS /usr/include/suitesparse REQUI
 find_library(UMFPACK_LIB umfpack REQUIRED)
 find_library(AMD_LIB amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
 
 set(AMBSYNTH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Wcast-align -Woverloaded-virtual)
@@ -46,7 +48,8 @@ file(GLOB_RECURSE AMBSYNTH_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/system/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cc)
 add_library(ambsynth_core ${AMBSYNTH_SOURCES})
 add_library(ambsynth::core ALIAS ambsynth_core)
 target_include_directories(ambsynth_core
@@ -55,7 +58,8 @@ target_include_directories(ambsynth_core
 target_link_libraries(ambsynth_core
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
-          ${UMFPACK_LIB} ${AMD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACKE_LIB} ${OPENBLAS_LIB})
+          ${UMFPACK_LIB} ${AMD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACKE_LIB} ${OPENBLAS_LIB}
+          SQLite::SQLite3 Threads::Threads)
 target_compile_options(ambsynth_core PRIVATE ${AMBSYNTH_WARNINGS})
 # Eigen must not silently fall back to its own dense eigen-solvers for us; we call LAPACK directly.
 target_compile_definitions(ambsynth_core PUBLIC EIGEN_MPL2_ONLY)

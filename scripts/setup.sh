@@ -15,7 +15,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev liblapacke-dev libopenblas-dev libsuitesparse-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
 )
 
 missing=()

@@ -9,7 +9,7 @@ target_compile_definitions(ambsynth_testutil PUBLIC
   AMBSYNTH_CLI="$<TARGET_FILE:ambsynth>")
 
 # One executable per layer.
-foreach(layer core rotor magnetics control system analysis study)
+foreach(layer core rotor magnetics control system analysis study engine)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
   if(layer_tests)
     add_executable(${layer}_tests ${layer_tests})

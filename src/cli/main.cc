@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "ambsynth/core/errors.h"
 #include "ambsynth/core/units.h"
+#include "ambsynth/engine/sweep.h"
 #include "ambsynth/report/actuator_report.h"
 #include "ambsynth/report/export.h"
 #include "ambsynth/report/run_output.h"
@@ -31,8 +33,17 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
+void OnSignal(int) { RequestSweepStop(); }
+
+ConfigNode LoadTree(const std::string& file, const std::vector<std::string>& sets) {
+  ConfigNode root = LoadConfigFile(file);
+  for (const auto& s : sets) ApplyOverride(&root, s);
+  return root;
+}
+
 int Validate(const std::string& file, const std::vector<std::string>& sets) {
   Study st = LoadStudy(file, sets);
+  if (st.sweep.enabled) CheckSweep(LoadTree(file, sets), file);
   RotorModel model(st.model);
   std::cout << "ok: study '" << st.name << "': " << model.nodes() << " nodes, " << model.dof()
             << " DOF, " << st.model.bodies.size() << " bodies\n";
@@ -42,8 +53,37 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
   return 0;
 }
 
-int Run(const std::string& file, const std::vector<std::string>& sets, std::string out) {
+int Run(const std::string& file, const std::vector<std::string>& sets, std::string out, int jobs,
+        bool resume) {
   Study st = LoadStudy(file, sets);
+  if (st.sweep.enabled) {
+    if (out.empty()) {
+      std::string hash_input = ReadFile(file);
+      for (const auto& s : sets) hash_input += "\n--set " + s;
+      out = (std::filesystem::path("results") / st.name / MakeRunId(HashText(hash_input))).string();
+    }
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    SweepOptions so;
+    so.jobs = jobs;
+    so.resume = resume;
+    const SweepSummary sum = RunSweep(LoadTree(file, sets), file, out, so);
+    if (sum.interrupted) {
+      spdlog::warn(
+          "sweep interrupted: the store holds every finished evaluation; continue with\n  ambsynth "
+          "run {} --out {} --resume",
+          file, out);
+      std::cout << out << "\n";
+      return 1;
+    }
+    spdlog::info("sweep: {} evaluations, {} ok, {} failed, {} from the store", sum.total, sum.ok,
+                 sum.failed, sum.skipped);
+    std::cout << out << "\n";
+    return 0;
+  }
+  if (resume)
+    throw InputError(SourceMark{"<command line>", 0, 0}, "--resume needs a study with a sweep",
+                     "--resume");
   std::string hash_input = ReadFile(file);
   for (const auto& s : sets) hash_input += "\n--set " + s;
   RunOutputInfo info;
@@ -104,6 +144,11 @@ int main(int argc, char** argv) {
   run->add_option("study", file, "Study YAML file")->required();
   run->add_option("--out", out, "Output directory (default results/<study>/<run_id>)");
   run->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+  int jobs = 1;
+  bool resume = false;
+  run->add_option("--jobs", jobs, "Parallel evaluations of a sweep")->check(CLI::Range(1, 256));
+  run->add_flag("--resume", resume,
+                "Continue the sweep stored in --out, evaluating only what is missing");
 
   double max_voltage = 0.0;
   auto* actuator = app.add_subcommand(
@@ -133,7 +178,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*validate) return Validate(file, sets);
-    if (*run) return Run(file, sets, out);
+    if (*run) return Run(file, sets, out, jobs, resume);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);
     if (*exp) return Export(file, sets, export_rpm, out);
   } catch (const InputError& e) {

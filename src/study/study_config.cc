@@ -544,6 +544,9 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (const ConfigNode* n = r.Node("controllers")) {
     st.controllers = ParseControllers(*n, st.bearings);
   }
+  if (const ConfigNode* n = r.Node("sweep")) {
+    st.sweep = ParseSweep(*n);
+  }
   if (const ConfigNode* n = r.Node("disturbances")) {
     st.disturbances = ParseDisturbances(*n, st.model, st.bearings);
   }

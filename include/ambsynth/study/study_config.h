@@ -34,6 +34,7 @@
 //                      (needs `controllers` and `disturbances`)
 //   controllers: [...]  one chain per bearing axis, see study/controller_config.h
 //   disturbances: {imbalance, iso1940, runout}, see study/disturbance_config.h
+//   sweep: {method, seed, samples, variables, list}, see engine/sweep.h
 //   A speed or stiffness GRID is a list of values or {from, to, points, scale: linear | log}.
 //
 // Node numbers are global and 1-based, body after body in the order listed.
@@ -51,6 +52,7 @@
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/config_tree.h"
 #include "ambsynth/study/disturbance_config.h"
+#include "ambsynth/study/sweep_config.h"
 
 namespace ambsynth {
 
@@ -127,6 +129,7 @@ struct Study {
   FrequencyResponseSpec frequency_response;
   DisturbanceSpec disturbances;
   HarmonicResponseSpec harmonic_response;
+  SweepSpec sweep;  ///< `sweep` (engine/sweep.h)
 };
 
 /// Builds the typed study from a merged tree (after overrides).

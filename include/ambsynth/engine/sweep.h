@@ -1,0 +1,79 @@
+// Parameter sweeps: design variables, designs of experiments, the metrics an
+// evaluation publishes, and the sweep runner with its resumable SQLite store.
+//
+// Study config:
+//   sweep:
+//     method: grid | list | lhs        # grid: full factorial (the root-locus scan)
+//     seed: 1                          # lhs
+//     samples: 50                      # lhs
+//     variables:
+//       - {name: kp, path: controllers.0.kp, from: 2, to: 20, points: 10, scale: linear | log}
+//       - {name: kd, paths: [controllers.0.kd, controllers.1.kd], values: [1e-4, 2e-4]}
+//       - {name: turns, path: model.bearings.brg_left.actuator.turns, from: 100, to: 160, points:
+//       4, integer: true}
+//     list: [{kp: 6, kd: 2e-4}, ...]   # method list: one mapping per candidate
+// A variable's value is written in SI (a bare number) at each of its paths
+// (the `--set` mechanism, config_tree.h), so derived quantities follow (turns
+// change Ki, Ks, L, R). Evaluation ids are the DOE order, 0-based: grid points
+// vary the last variable fastest.
+//
+// Metrics (named scalars; absent when the analysis did not run):
+//   stability.stable (1/0), stability.min_damping_ratio,
+//   stability.spectral_abscissa_max_per_s, stability.max_stable_freq_hz,
+//   stability.unstable_above_band_max, closed_loop.states,
+//   sensitivity.peak_max, voltage.peak_max_V, voltage.margin_min,
+//   displacement.ratio_max, actuator.load_capacity_N (smallest over bearings),
+//   actuator.copper_loss_W (sum), actuator.bias_flux_T (largest), actuator.ki_N_per_A
+//   and actuator.ks_N_per_m (first bearing), modal.f1_hz ... modal.f6_hz (first
+//   modal speed), campbell.modes.
+//
+// Store: `DIR/store.sqlite` (WAL), table `evaluations` with one row per
+// evaluation: run_id, eval_id, params (JSON), metrics (JSON), status (ok |
+// failed), message, started, finished (UTC ISO 8601), worker. Each row is
+// committed on its own, so a killed run loses only the evaluations in flight;
+// `--resume` reopens the store and evaluates only the missing ids. A failed
+// evaluation (bad geometry, a solver failure) is a row with status failed and
+// its message; the sweep goes on. At the end `evaluations.csv` (eval_id,
+// status, one column per parameter, one per metric, message, seconds; sorted
+// by eval_id) and `summary.json` are written.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ambsynth/study/sweep_config.h"
+
+namespace ambsynth {
+
+struct Study;
+struct RunResults;
+
+/// The candidates in evaluation order: each a value per variable.
+std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec);
+
+/// Named metrics of one evaluation.
+std::map<std::string, double> Metrics(const Study& study, const RunResults& results);
+
+struct SweepOptions {
+  int jobs = 1;
+  bool resume = false;
+};
+
+struct SweepSummary {
+  int total = 0, ok = 0, failed = 0, skipped = 0;  ///< skipped: already in the store (resume)
+  bool interrupted = false;
+};
+
+/// Checks that every variable's paths resolve and give a valid study with the
+/// variable's first value (errors at the variable: InputError).
+void CheckSweep(const ConfigNode& root, const std::string& study_file);
+
+/// Runs the sweep of a study file (its tree after --set overrides) into `dir`.
+SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
+                      const SweepOptions& options);
+
+/// Asks a running sweep to stop after the evaluations in flight (signal-safe).
+void RequestSweepStop();
+
+}  // namespace ambsynth

@@ -1,0 +1,438 @@
+#include "ambsynth/engine/sweep.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "ambsynth/core/errors.h"
+#include "ambsynth/core/units.h"
+#include "ambsynth/magnetics/bearing.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+
+namespace ambsynth {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// Deterministic uniform [0, 1) from a 64-bit generator (same on every platform).
+struct Rng {
+  std::uint64_t s;
+  explicit Rng(std::uint64_t seed) : s(seed * 0x9E3779B97F4A7C15ull + 0x1234567ull) {}
+  std::uint64_t Next() {  // splitmix64
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * (1.0 / 9007199254740992.0); }
+};
+
+std::string Iso(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Num(double v) { return fmt::format("{:.17g}", v); }
+
+class Store {
+ public:
+  explicit Store(const std::string& path) {
+    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
+      throw std::runtime_error(
+          fmt::format("cannot open the result store {}: {}", path, sqlite3_errmsg(db_)));
+    Exec("PRAGMA journal_mode=WAL");
+    Exec("PRAGMA synchronous=NORMAL");
+    Exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
+    Exec(
+        "CREATE TABLE IF NOT EXISTS evaluations (run_id TEXT, eval_id INTEGER, params TEXT, "
+        "metrics TEXT, "
+        "status TEXT, message TEXT, started TEXT, finished TEXT, seconds REAL, worker INTEGER, "
+        "PRIMARY KEY (run_id, eval_id))");
+  }
+  ~Store() { sqlite3_close(db_); }
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  void Exec(const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      std::string m = err ? err : "?";
+      sqlite3_free(err);
+      throw std::runtime_error("result store: " + m);
+    }
+  }
+  std::string Meta(const std::string& key) {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?", -1, &st, nullptr);
+    sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+    std::string v;
+    if (sqlite3_step(st) == SQLITE_ROW)
+      v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    sqlite3_finalize(st);
+    return v;
+  }
+  void SetMeta(const std::string& key, const std::string& value) {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", -1, &st,
+                       nullptr);
+    sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, value.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_step(st);
+    sqlite3_finalize(st);
+  }
+  std::set<int> Completed(const std::string& run_id) {
+    std::set<int> ids;
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db_, "SELECT eval_id FROM evaluations WHERE run_id = ?", -1, &st, nullptr);
+    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
+    while (sqlite3_step(st) == SQLITE_ROW) ids.insert(sqlite3_column_int(st, 0));
+    sqlite3_finalize(st);
+    return ids;
+  }
+  struct Row {
+    int eval_id;
+    std::string params, metrics, status, message, started, finished;
+    double seconds;
+    int worker;
+  };
+  void Insert(const std::string& run_id, const Row& r) {
+    std::lock_guard<std::mutex> lock(mu_);
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(
+        db_,
+        "INSERT OR REPLACE INTO evaluations (run_id, eval_id, params, metrics, status, message, "
+        "started, finished, seconds, worker) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        -1, &st, nullptr);
+    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 2, r.eval_id);
+    sqlite3_bind_text(st, 3, r.params.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 4, r.metrics.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 5, r.status.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 6, r.message.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 7, r.started.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 8, r.finished.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_double(st, 9, r.seconds);
+    sqlite3_bind_int(st, 10, r.worker);
+    const int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE)
+      throw std::runtime_error(std::string("result store: ") + sqlite3_errmsg(db_));
+  }
+  std::vector<Row> Rows(const std::string& run_id) {
+    std::vector<Row> rows;
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(
+        db_,
+        "SELECT eval_id, params, metrics, status, message, started, finished, seconds, worker "
+        "FROM evaluations WHERE run_id = ? ORDER BY eval_id",
+        -1, &st, nullptr);
+    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
+    auto text = [&](int c) {
+      const unsigned char* t = sqlite3_column_text(st, c);
+      return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+    };
+    while (sqlite3_step(st) == SQLITE_ROW)
+      rows.push_back({sqlite3_column_int(st, 0), text(1), text(2), text(3), text(4), text(5),
+                      text(6), sqlite3_column_double(st, 7), sqlite3_column_int(st, 8)});
+    sqlite3_finalize(st);
+    return rows;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::mutex mu_;
+};
+
+}  // namespace
+
+void RequestSweepStop() { g_stop.store(true); }
+
+std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
+  std::vector<std::vector<double>> out;
+  const size_t nv = spec.variables.size();
+  if (spec.method == "list") return spec.list;
+  if (spec.method == "grid") {
+    std::vector<size_t> idx(nv, 0);
+    while (true) {
+      std::vector<double> c(nv);
+      for (size_t v = 0; v < nv; ++v) c[v] = spec.variables[v].values[idx[v]];
+      out.push_back(c);
+      size_t v = nv;
+      while (v-- > 0) {
+        if (++idx[v] < spec.variables[v].values.size()) break;
+        idx[v] = 0;
+        if (v == 0) return out;
+      }
+      if (nv == 0) return out;
+    }
+  }
+  // Latin hypercube: each variable's range cut into `samples` strata, one point
+  // per stratum (uniform inside it), strata permuted per variable (Fisher-Yates).
+  const int n = spec.samples;
+  Rng rng(static_cast<std::uint64_t>(spec.seed));
+  out.assign(n, std::vector<double>(nv));
+  for (size_t v = 0; v < nv; ++v) {
+    std::vector<int> perm(n);
+    for (int i = 0; i < n; ++i) perm[i] = i;
+    for (int i = n - 1; i > 0; --i)
+      std::swap(perm[i], perm[rng.Next() % static_cast<std::uint64_t>(i + 1)]);
+    const SweepVariable& var = spec.variables[v];
+    const double lo = var.values[0], hi = var.values[1];
+    for (int i = 0; i < n; ++i) {
+      const double t = (perm[i] + rng.Uniform()) / n;
+      double x = var.log_scale ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
+      if (var.integer) x = std::round(x);
+      out[i][v] = x;
+    }
+  }
+  return out;
+}
+
+std::map<std::string, double> Metrics(const Study& study, const RunResults& res) {
+  std::map<std::string, double> m;
+  if (!res.stability.empty()) {
+    bool stable = true;
+    double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmin = zmin;
+    int above = 0;
+    for (const auto& s : res.stability) {
+      stable = stable && s.stable;
+      zmin = std::min(zmin, s.min_damping_ratio);
+      amax = std::max(amax, s.spectral_abscissa);
+      fmin = std::min(fmin, s.max_stable_freq_hz);
+      above = std::max(above, s.unstable_above_band);
+    }
+    m["stability.stable"] = stable ? 1.0 : 0.0;
+    m["stability.min_damping_ratio"] = zmin;
+    m["stability.spectral_abscissa_max_per_s"] = amax;
+    m["stability.max_stable_freq_hz"] = fmin;
+    m["stability.unstable_above_band_max"] = above;
+    m["closed_loop.states"] = res.closed_loop_states;
+  }
+  if (!res.sensitivity_peaks.empty()) {
+    double p = 0;
+    for (const auto& s : res.sensitivity_peaks) p = std::max(p, s.peak);
+    m["sensitivity.peak_max"] = p;
+  }
+  if (!res.harmonic.voltage.empty()) {
+    double vmax = 0, mmin = std::numeric_limits<double>::infinity(), rmax = 0;
+    for (const auto& v : res.harmonic.voltage) {
+      vmax = std::max(vmax, v.peak);
+      if (std::isfinite(v.margin)) mmin = std::min(mmin, v.margin);
+    }
+    for (const auto& d : res.harmonic.displacement)
+      if (std::isfinite(d.ratio)) rmax = std::max(rmax, d.ratio);
+    m["voltage.peak_max_V"] = vmax;
+    if (std::isfinite(mmin)) m["voltage.margin_min"] = mmin;
+    m["displacement.ratio_max"] = rmax;
+  }
+  if (!study.bearings.empty()) {
+    double cap = std::numeric_limits<double>::infinity(), loss = 0, flux = 0;
+    for (const auto& b : study.bearings) {
+      const Actuator a(b.actuator);
+      if (std::isfinite(a.LoadCapacity())) cap = std::min(cap, a.LoadCapacity());
+      loss += a.CopperLossAtBias();
+      flux = std::max(flux, a.BiasFlux());
+    }
+    if (std::isfinite(cap)) m["actuator.load_capacity_N"] = cap;
+    m["actuator.copper_loss_W"] = loss;
+    m["actuator.bias_flux_T"] = flux;
+    const Actuator a0(study.bearings.front().actuator);
+    m["actuator.ki_N_per_A"] = a0.Ki();
+    m["actuator.ks_N_per_m"] = a0.Ks();
+  }
+  if (!res.modal.empty()) {
+    const auto& modes = res.modal.front().modes;
+    for (size_t k = 0; k < modes.size() && k < 6; ++k)
+      m[fmt::format("modal.f{}_hz", k + 1)] = modes[k].freq_hz;
+  }
+  if (!res.campbell.points.empty()) m["campbell.modes"] = res.campbell.mode_count;
+  return m;
+}
+
+void CheckSweep(const ConfigNode& root, const std::string& study_file) {
+  const Study base = ParseStudy(root, study_file);
+  for (const auto& var : base.sweep.variables)
+    for (const auto& p : var.paths) {
+      ConfigNode copy = root;
+      try {
+        ApplyOverride(&copy, p, Num(var.values.front()));
+        ParseStudy(copy, study_file);
+      } catch (const InputError& e) {
+        throw InputError(
+            var.mark, fmt::format("sweep variable '{}': path '{}': {}", var.name, p, e.message()),
+            "path", p);
+      }
+    }
+}
+
+SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
+                      const SweepOptions& opt) {
+  const Study base = ParseStudy(root, study_file);
+  if (!base.sweep.enabled) throw std::logic_error("RunSweep: the study has no sweep");
+  const SweepSpec& spec = base.sweep;
+  const auto candidates = SweepCandidates(spec);
+  CheckSweep(root, study_file);
+  if (fs::exists(dir) && !opt.resume)
+    throw InputError(SourceMark{"<command line>", 0, 0},
+                     fmt::format("run directory {} exists; add --resume to continue it", dir),
+                     "--out", dir);
+  fs::create_directories(dir);
+  Store store((fs::path(dir) / "store.sqlite").string());
+  std::string run_id = store.Meta("run_id");
+  if (run_id.empty()) {
+    run_id = fs::path(dir).filename().string();
+    store.SetMeta("run_id", run_id);
+    store.SetMeta("study", base.name);
+    store.SetMeta("study_file", study_file);
+  } else if (store.Meta("study") != base.name) {
+    throw InputError(
+        SourceMark{"<command line>", 0, 0},
+        fmt::format("--resume: the store in {} belongs to study '{}'", dir, store.Meta("study")),
+        "--out", dir);
+  }
+  const std::set<int> done = store.Completed(run_id);
+  SweepSummary sum;
+  sum.total = static_cast<int>(candidates.size());
+  sum.skipped = static_cast<int>(done.size());
+  std::vector<int> todo;
+  for (int i = 0; i < sum.total; ++i)
+    if (!done.count(i)) todo.push_back(i);
+  if (!todo.empty())
+    spdlog::info("sweep '{}': {} evaluations ({} already in the store), {} job(s)", base.name,
+                 sum.total, sum.skipped, opt.jobs);
+
+  std::atomic<size_t> next{0};
+  std::atomic<int> ok{0}, failed{0}, finished{0};
+  std::mutex log_mu;
+  auto worker = [&](int wid) {
+    while (!g_stop.load()) {
+      const size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      const int id = todo[k];
+      const auto t0 = std::chrono::system_clock::now();
+      const auto s0 = std::chrono::steady_clock::now();
+      nlohmann::json params = nlohmann::json::object();
+      for (size_t v = 0; v < spec.variables.size(); ++v)
+        params[spec.variables[v].name] = candidates[id][v];
+      Store::Row row;
+      row.eval_id = id;
+      row.params = params.dump();
+      row.worker = wid;
+      try {
+        ConfigNode tree = root;
+        for (size_t v = 0; v < spec.variables.size(); ++v)
+          for (const auto& p : spec.variables[v].paths)
+            ApplyOverride(&tree, p, Num(candidates[id][v]));
+        Study st = ParseStudy(tree, study_file);
+        st.sweep.enabled = false;
+        const RunResults res = RunAnalyses(st);
+        nlohmann::json mj = nlohmann::json::object();
+        for (const auto& [name, value] : Metrics(st, res))
+          mj[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+        row.metrics = mj.dump();
+        row.status = "ok";
+        ++ok;
+      } catch (const InputError& e) {
+        row.metrics = "{}";
+        row.status = "failed";
+        row.message = e.message();
+        ++failed;
+      } catch (const std::exception& e) {
+        row.metrics = "{}";
+        row.status = "failed";
+        row.message = e.what();
+        ++failed;
+      }
+      row.started = Iso(t0);
+      row.finished = Iso(std::chrono::system_clock::now());
+      row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+      store.Insert(run_id, row);
+      const int f = ++finished;
+      if (f % std::max<int>(1, static_cast<int>(todo.size()) / 10) == 0 ||
+          f == static_cast<int>(todo.size())) {
+        std::lock_guard<std::mutex> lock(log_mu);
+        spdlog::info("sweep: {}/{} evaluated ({} failed)", f, todo.size(), failed.load());
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int jobs = std::max(1, opt.jobs);
+  for (int w = 1; w < jobs; ++w) threads.emplace_back(worker, w);
+  worker(0);
+  for (auto& t : threads) t.join();
+  sum.ok = ok;
+  sum.failed = failed;
+  sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());
+
+  // Tables from the store (complete or not): evaluations.csv, summary.json.
+  const auto rows = store.Rows(run_id);
+  std::set<std::string> metric_names;
+  std::vector<nlohmann::json> metrics;
+  for (const auto& r : rows) {
+    metrics.push_back(nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics));
+    for (const auto& [k, v] : metrics.back().items()) metric_names.insert(k);
+  }
+  const fs::path csv_tmp = fs::path(dir) / ".evaluations.csv.tmp";
+  {
+    std::ofstream f(csv_tmp);
+    f << "eval_id,status";
+    for (const auto& v : spec.variables) f << "," << v.name;
+    for (const auto& m : metric_names) f << "," << m;
+    f << ",message,seconds\n";
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto p = nlohmann::json::parse(rows[i].params);
+      f << rows[i].eval_id << "," << rows[i].status;
+      for (const auto& v : spec.variables) f << "," << Num(p.value(v.name, 0.0));
+      for (const auto& m : metric_names) {
+        f << ",";
+        if (metrics[i].contains(m) && !metrics[i][m].is_null())
+          f << Num(metrics[i][m].get<double>());
+      }
+      std::string msg = rows[i].message;
+      for (char& c : msg)
+        if (c == '"') c = '\'';
+      f << ",\"" << msg << "\"," << Num(rows[i].seconds) << "\n";
+    }
+  }
+  fs::rename(csv_tmp, fs::path(dir) / "evaluations.csv");
+  nlohmann::json j;
+  j["study"] = base.name;
+  j["run_id"] = run_id;
+  j["study_file"] = study_file;
+  j["sweep"] = {{"method", spec.method},
+                {"evaluations", sum.total},
+                {"stored", rows.size()},
+                {"ok", std::count_if(rows.begin(), rows.end(),
+                                     [](const auto& r) { return r.status == "ok"; })},
+                {"failed", std::count_if(rows.begin(), rows.end(),
+                                         [](const auto& r) { return r.status == "failed"; })},
+                {"complete", rows.size() == candidates.size()}};
+  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
+  std::ofstream(js_tmp) << j.dump(2) << '\n';
+  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  return sum;
+}
+
+}  // namespace ambsynth

@@ -1,0 +1,81 @@
+#include "ambsynth/study/sweep_config.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+
+#include "ambsynth/study/config_reader.h"
+
+namespace ambsynth {
+
+SweepSpec ParseSweep(const ConfigNode& node) {
+  SweepSpec s;
+  s.enabled = true;
+  MapReader r(node, "sweep");
+  s.method = r.Choice("method", {"grid", "list", "lhs"}, "grid");
+  s.seed = r.Int("seed", 1);
+  s.samples = r.Int("samples", 0);
+  std::set<std::string> names;
+  for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
+    MapReader v(item, "sweep variable");
+    SweepVariable var;
+    var.mark = item.mark();
+    var.name = v.String("name");
+    if (!names.insert(var.name).second) v.Fail("name", "duplicate variable name");
+    if (v.Has("path") == v.Has("paths")) v.Fail("path", "give 'path' or 'paths'");
+    if (const ConfigNode* p = v.Node("path")) var.paths.push_back(ScalarString(*p, "path"));
+    if (const ConfigNode* p = v.Node("paths"))
+      for (const auto& x : RequireSeq(*p, "paths").items())
+        var.paths.push_back(ScalarString(x, "paths"));
+    if (var.paths.empty()) v.Fail("paths", "list at least one path");
+    var.integer = v.Bool("integer", false);
+    const std::string scale = v.Choice("scale", {"linear", "log"}, "linear");
+    var.log_scale = scale == "log";
+    if (const ConfigNode* vals = v.Node("values")) {
+      for (const auto& x : RequireSeq(*vals, "values").items())
+        var.values.push_back(ScalarQuantity(x, "values", dim::None()));
+      if (var.values.empty()) v.Fail("values", "list at least one value");
+    } else if (s.method != "list") {
+      const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
+      if (!(to >= from)) v.Fail("to", "must not be below 'from'");
+      if (var.log_scale && !(from > 0)) v.Fail("from", "must be positive on a log scale");
+      if (s.method == "lhs") {
+        var.values = {from, to};
+      } else {
+        const int points = v.Int("points");
+        if (points < 1 || points > 100000) v.Fail("points", "must lie in 1..100000");
+        for (int i = 0; i < points; ++i) {
+          const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
+          double x = var.log_scale ? from * std::pow(to / from, t) : from + t * (to - from);
+          if (var.integer) x = std::round(x);
+          var.values.push_back(x);
+        }
+      }
+    }
+    v.Finish();
+    s.variables.push_back(var);
+  }
+  if (s.variables.empty()) r.Fail("variables", "list at least one variable");
+  if (s.method == "lhs" && s.samples < 1) r.Fail("samples", "lhs needs samples >= 1");
+  if (s.method == "list") {
+    for (const auto& item : RequireSeq(r.RequiredNode("list"), "list").items()) {
+      MapReader lr(item, "sweep list entry");
+      std::vector<double> row;
+      for (const auto& var : s.variables) row.push_back(lr.Quantity(var.name, dim::None()));
+      lr.Finish();
+      s.list.push_back(row);
+    }
+    if (s.list.empty()) r.Fail("list", "list at least one candidate");
+    // A list variable's values are its column (the first is what validation uses).
+    for (size_t v = 0; v < s.variables.size(); ++v)
+      if (s.variables[v].values.empty())
+        for (const auto& row : s.list) s.variables[v].values.push_back(row[v]);
+  } else {
+    r.Node("list");  // known key; unused for grid/lhs
+  }
+  r.Finish();
+  return s;
+}
+
+}  // namespace ambsynth

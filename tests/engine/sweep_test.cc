@@ -1,0 +1,205 @@
+// Sweep engine: designs of experiments, failure capture, the SQLite store and
+// resume after SIGKILL (the rows equal an uninterrupted run's).
+#include "ambsynth/engine/sweep.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "ambsynth/study/config_tree.h"
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::RunCli;
+using ::ambsynth::testing::SourcePath;
+using ::ambsynth::testing::TempDir;
+
+using Row =
+    std::tuple<int, std::string, std::string, std::string>;  // eval_id, params, metrics, status
+
+std::vector<Row> StoreRows(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db,
+                     "SELECT eval_id, params, metrics, status FROM evaluations ORDER BY eval_id",
+                     -1, &st, nullptr);
+  std::vector<Row> rows;
+  while (sqlite3_step(st) == SQLITE_ROW)
+    rows.emplace_back(sqlite3_column_int(st, 0),
+                      reinterpret_cast<const char*>(sqlite3_column_text(st, 1)),
+                      reinterpret_cast<const char*>(sqlite3_column_text(st, 2)),
+                      reinterpret_cast<const char*>(sqlite3_column_text(st, 3)));
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return rows;
+}
+
+int StoreCount(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return 0;
+  }
+  sqlite3_stmt* st = nullptr;
+  int n = 0;
+  if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM evaluations", -1, &st, nullptr) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW)
+    n = sqlite3_column_int(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
+TEST(SweepCandidates, GridOrderAndLatinHypercube) {
+  SweepSpec g;
+  g.method = "grid";
+  g.variables = {{"a", {"x"}, {1, 2, 3}, false, false, {}},
+                 {"b", {"y"}, {10, 20}, false, false, {}}};
+  const auto c = SweepCandidates(g);
+  ASSERT_EQ(c.size(), 6u);  // last variable fastest
+  EXPECT_EQ(c[0], (std::vector<double>{1, 10}));
+  EXPECT_EQ(c[1], (std::vector<double>{1, 20}));
+  EXPECT_EQ(c[5], (std::vector<double>{3, 20}));
+
+  SweepSpec l;
+  l.method = "lhs";
+  l.samples = 50;
+  l.seed = 7;
+  l.variables = {{"a", {"x"}, {0.0, 1.0}, false, false, {}},
+                 {"b", {"y"}, {1.0, 100.0}, true, false, {}}};
+  const auto s1 = SweepCandidates(l), s2 = SweepCandidates(l);
+  ASSERT_EQ(s1.size(), 50u);
+  EXPECT_EQ(s1, s2);  // same seed, same samples
+  // One sample per stratum in each variable (linear and log).
+  std::set<int> sa, sb;
+  for (const auto& x : s1) {
+    sa.insert(static_cast<int>(x[0] * 50));
+    sb.insert(static_cast<int>(std::log(x[1]) / std::log(100.0) * 50));
+  }
+  EXPECT_EQ(sa.size(), 50u);
+  EXPECT_EQ(sb.size(), 50u);
+  l.seed = 8;
+  EXPECT_NE(SweepCandidates(l), s1);
+}
+
+TEST(Sweep, FailedCandidatesAreRecordedAndTheSweepGoesOn) {
+  TempDir dir;
+  std::ifstream in(SourcePath("tests/engine/data/sweep_small.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string old_sweep = text.substr(text.find("sweep:"));
+  text.replace(text.find("sweep:"), old_sweep.size(),
+               "sweep:\n  method: list\n  variables:\n"
+               "    - {name: od, path: model.bodies.shaft.sections.0.outer_diameter}\n"
+               "  list: [{od: 0.04}, {od: -0.01}, {od: 0.05}, {od: 0}]\n");
+  const std::string study = dir.Write("study.yaml", text);
+  const auto r = RunCli("run " + study + " --out " + dir.File("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = StoreRows(dir.File("run/store.sqlite"));
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(std::get<3>(rows[0]), "ok");
+  EXPECT_EQ(std::get<3>(rows[1]), "failed");
+  EXPECT_EQ(std::get<3>(rows[2]), "ok");
+  EXPECT_EQ(std::get<3>(rows[3]), "failed");
+  std::ifstream csv(dir.File("run/evaluations.csv"));
+  std::stringstream cs;
+  cs << csv.rdbuf();
+  EXPECT_NE(cs.str().find("must be positive"), std::string::npos) << cs.str();
+}
+
+TEST(Sweep, ResumeAfterSigkillGivesTheSameRows) {
+  TempDir dir;
+  const std::string study = SourcePath("tests/engine/data/sweep_small.yaml");
+  // Uninterrupted reference.
+  const auto ref = RunCli("run " + study + " --out " + dir.File("ref"));
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const auto ref_rows = StoreRows(dir.File("ref/store.sqlite"));
+  ASSERT_EQ(ref_rows.size(), 200u);
+
+  // Interrupted: start, wait until some rows are stored, SIGKILL.
+  const std::string out = dir.File("run");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cli = AMBSYNTH_CLI;
+    freopen("/dev/null", "w", stderr);
+    freopen("/dev/null", "w", stdout);
+    execl(cli.c_str(), cli.c_str(), "run", study.c_str(), "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  int seen = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    seen = StoreCount(out + "/store.sqlite");
+    if (seen >= 20) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed";
+  const int partial = StoreCount(out + "/store.sqlite");
+  EXPECT_GE(partial, 20);
+  EXPECT_LT(partial, 200);
+
+  // Without --resume the run directory is refused; with it the rest is evaluated.
+  const auto again = RunCli("run " + study + " --out " + out);
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  const auto res = RunCli("run " + study + " --out " + out + " --resume");
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const auto rows = StoreRows(out + "/store.sqlite");
+  ASSERT_EQ(rows.size(), 200u);  // every evaluation exactly once (primary key)
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(std::get<0>(rows[i]), static_cast<int>(i));
+    EXPECT_EQ(rows[i], ref_rows[i]) << "evaluation " << i;
+  }
+  // A second resume evaluates nothing.
+  const auto none = RunCli("run " + study + " --out " + out + " --resume");
+  EXPECT_EQ(none.exit_code, 0);
+  EXPECT_NE(none.err.find("200 from the store"), std::string::npos) << none.err;
+}
+
+TEST(Sweep, TwoJobsGiveTheSameRows) {
+  TempDir dir;
+  const std::string study = SourcePath("tests/engine/data/sweep_small.yaml");
+  ASSERT_EQ(RunCli("run " + study + " --out " + dir.File("a")).exit_code, 0);
+  ASSERT_EQ(RunCli("run " + study + " --out " + dir.File("b") + " --jobs 2").exit_code, 0);
+  EXPECT_EQ(StoreRows(dir.File("a/store.sqlite")), StoreRows(dir.File("b/store.sqlite")));
+}
+
+TEST(Sweep, BadVariablePathIsAnInputErrorAtTheVariable) {
+  TempDir dir;
+  std::ifstream in(SourcePath("tests/engine/data/sweep_small.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find("model.springs.a.k");
+  text.replace(at, 17, "model.springs.zz.k");
+  const std::string study = dir.Write("study.yaml", text);
+  const auto r = RunCli("validate " + study);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("sweep variable 'ka'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(study + ":17:"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace ambsynth
