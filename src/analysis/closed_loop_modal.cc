@@ -248,10 +248,10 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
     res.modes.push_back(md);
     st.spectral_abscissa = std::max(st.spectral_abscissa, l.real());
     if (l.real() > tol * std::abs(l)) st.stable = false;
-    if (l.imag() > 0) {
-      st.min_damping_ratio = std::min(st.min_damping_ratio, md.damping_ratio);
-      st.min_logdec = std::min(st.min_logdec, md.logdec);
-    }
+    // Real eigenvalues count too (damping ratio -1 for a positive one: the
+    // rigid-body instability of an unsupported rotor).
+    st.min_damping_ratio = std::min(st.min_damping_ratio, md.damping_ratio);
+    if (l.imag() > 0) st.min_logdec = std::min(st.min_logdec, md.logdec);
     if (std::isfinite(md.convergence_change))
       res.max_convergence_change = std::max(res.max_convergence_change, md.convergence_change);
     res.max_backward_error = std::max(res.max_backward_error, md.backward_error);

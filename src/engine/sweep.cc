@@ -69,7 +69,7 @@ class Store {
         "CREATE TABLE IF NOT EXISTS evaluations (run_id TEXT, eval_id INTEGER, params TEXT, "
         "metrics TEXT, "
         "status TEXT, message TEXT, started TEXT, finished TEXT, seconds REAL, worker INTEGER, "
-        "PRIMARY KEY (run_id, eval_id))");
+        "details TEXT, PRIMARY KEY (run_id, eval_id))");
   }
   ~Store() { sqlite3_close(db_); }
   Store(const Store&) = delete;
@@ -116,6 +116,7 @@ class Store {
     std::string params, metrics, status, message, started, finished;
     double seconds;
     int worker;
+    std::string details;
   };
   void Insert(const std::string& run_id, const Row& r) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -123,7 +124,7 @@ class Store {
     sqlite3_prepare_v2(
         db_,
         "INSERT OR REPLACE INTO evaluations (run_id, eval_id, params, metrics, status, message, "
-        "started, finished, seconds, worker) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        "started, finished, seconds, worker, details) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
         -1, &st, nullptr);
     sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_int(st, 2, r.eval_id);
@@ -135,6 +136,7 @@ class Store {
     sqlite3_bind_text(st, 8, r.finished.c_str(), -1, SQLITE_TRANSIENT);
     sqlite3_bind_double(st, 9, r.seconds);
     sqlite3_bind_int(st, 10, r.worker);
+    sqlite3_bind_text(st, 11, r.details.c_str(), -1, SQLITE_TRANSIENT);
     const int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE)
@@ -145,8 +147,8 @@ class Store {
     sqlite3_stmt* st = nullptr;
     sqlite3_prepare_v2(
         db_,
-        "SELECT eval_id, params, metrics, status, message, started, finished, seconds, worker "
-        "FROM evaluations WHERE run_id = ? ORDER BY eval_id",
+        "SELECT eval_id, params, metrics, status, message, started, finished, seconds, worker, "
+        "details FROM evaluations WHERE run_id = ? ORDER BY eval_id",
         -1, &st, nullptr);
     sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
     auto text = [&](int c) {
@@ -155,7 +157,7 @@ class Store {
     };
     while (sqlite3_step(st) == SQLITE_ROW)
       rows.push_back({sqlite3_column_int(st, 0), text(1), text(2), text(3), text(4), text(5),
-                      text(6), sqlite3_column_double(st, 7), sqlite3_column_int(st, 8)});
+                      text(6), sqlite3_column_double(st, 7), sqlite3_column_int(st, 8), text(9)});
     sqlite3_finalize(st);
     return rows;
   }
@@ -164,6 +166,31 @@ class Store {
   sqlite3* db_ = nullptr;
   std::mutex mu_;
 };
+
+// Per-speed stability (for stability_map.csv) and, for one-variable sweeps,
+// the closed-loop eigenvalues in the band (root_locus.csv).
+nlohmann::json Details(const RunResults& res, bool eigenvalues) {
+  nlohmann::json d = nlohmann::json::object();
+  if (!res.stability.empty()) {
+    nlohmann::json st = nlohmann::json::array();
+    for (size_t i = 0; i < res.stability.size(); ++i) {
+      const auto& s = res.stability[i];
+      st.push_back({RadPerSecToRpm(res.closed_loop_speeds[i]), s.spectral_abscissa,
+                    s.min_damping_ratio, s.stable ? 1 : 0});
+    }
+    d["stability"] = st;
+  }
+  if (eigenvalues && !res.closed_campbell.points.empty()) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& p : res.closed_campbell.points) {
+      int k = 0;
+      for (const auto& m : p.modes)
+        ev.push_back({RadPerSecToRpm(p.speed), m.lambda.real(), m.lambda.imag(), ++k});
+    }
+    d["eigenvalues"] = ev;
+  }
+  return d;
+}
 
 }  // namespace
 
@@ -352,6 +379,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
         for (const auto& [name, value] : Metrics(st, res))
           mj[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
         row.metrics = mj.dump();
+        row.details = Details(res, spec.variables.size() == 1).dump();
         row.status = "ok";
         ++ok;
       } catch (const InputError& e) {
@@ -417,6 +445,50 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
     }
   }
   fs::rename(csv_tmp, fs::path(dir) / "evaluations.csv");
+  // stability_map.csv (any sweep with a closed loop) and root_locus.csv (one variable).
+  bool any_stability = false, any_eigs = false;
+  std::vector<nlohmann::json> details;
+  for (const auto& r : rows) {
+    details.push_back(r.details.empty() ? nlohmann::json::object()
+                                        : nlohmann::json::parse(r.details));
+    any_stability |= details.back().contains("stability");
+    any_eigs |= details.back().contains("eigenvalues");
+  }
+  if (any_stability) {
+    const fs::path tmp = fs::path(dir) / ".stability_map.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      for (const auto& v : spec.variables) f << v.name << ",";
+      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable\n";
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!details[i].contains("stability")) continue;
+        const auto p = nlohmann::json::parse(rows[i].params);
+        for (const auto& s : details[i]["stability"]) {
+          for (const auto& v : spec.variables) f << Num(p.value(v.name, 0.0)) << ",";
+          f << Num(s[0].get<double>()) << "," << Num(s[1].get<double>()) << ","
+            << Num(s[2].get<double>()) << "," << (s[3].get<int>() ? "true" : "false") << "\n";
+        }
+      }
+    }
+    fs::rename(tmp, fs::path(dir) / "stability_map.csv");
+  }
+  if (any_eigs) {
+    const fs::path tmp = fs::path(dir) / ".root_locus.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      f << "param,value,speed_rpm,real_per_s,imag_rad_per_s,mode\n";
+      const std::string name = spec.variables.front().name;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!details[i].contains("eigenvalues")) continue;
+        const auto p = nlohmann::json::parse(rows[i].params);
+        for (const auto& e : details[i]["eigenvalues"])
+          f << name << "," << Num(p.value(name, 0.0)) << "," << Num(e[0].get<double>()) << ","
+            << Num(e[1].get<double>()) << "," << Num(e[2].get<double>()) << "," << e[3].get<int>()
+            << "\n";
+      }
+    }
+    fs::rename(tmp, fs::path(dir) / "root_locus.csv");
+  }
   nlohmann::json j;
   j["study"] = base.name;
   j["run_id"] = run_id;

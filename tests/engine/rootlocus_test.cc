@@ -1,0 +1,111 @@
+// studies/flywheel_rootlocus.yaml: its stability map at a few grid points
+// equals a direct evaluation of the same candidate, and a one-variable sweep
+// writes a root locus equal to the direct closed-loop eigenvalues.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ambsynth/core/units.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::RunCli;
+using ::ambsynth::testing::SourcePath;
+using ::ambsynth::testing::TempDir;
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(RootLocus, StabilityMapMatchesDirectEvaluations) {
+  TempDir dir;
+  const std::string study = SourcePath("studies/flywheel_rootlocus.yaml");
+  const auto r =
+      RunCli("run " + study + " --out " + dir.File("rl") +
+             " --jobs 2 --set sweep.variables.kp.points=2 --set sweep.variables.kd.from=0.0008 "
+             "--set sweep.variables.kd.to=0.01 --set sweep.variables.kd.points=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto map = ReadCsv(dir.File("rl/stability_map.csv"));
+  ASSERT_EQ(map.size(), 1u + 4u * 3u);  // header + 4 candidates x 3 speeds
+  EXPECT_EQ(map[0][0], "kp");
+  EXPECT_EQ(map[0][1], "kd");
+  // Direct evaluation of two of the grid points: (kp 80, kd 0.0008) and (kp 0, kd 0.01).
+  for (int row : {7, 4}) {
+    const std::string kp = map[row][0], kd = map[row][1];
+    const Study st = LoadStudy(study, {"controllers.0.kp=" + kp, "controllers.0.kd=" + kd});
+    const RunResults res = RunAnalyses(st);
+    ASSERT_EQ(res.stability.size(), 3u);
+    // The three rows of this candidate start at the first row with the same kp, kd.
+    int first = 1;
+    while (!(map[first][0] == kp && map[first][1] == kd)) ++first;
+    for (int s = 0; s < 3; ++s) {
+      const auto& c = map[first + s];
+      EXPECT_NEAR(std::stod(c[2]), RadPerSecToRpm(res.closed_loop_speeds[s]), 1e-9);
+      EXPECT_NEAR(std::stod(c[3]), res.stability[s].spectral_abscissa,
+                  1e-9 * std::max(1.0, std::abs(res.stability[s].spectral_abscissa)));
+      EXPECT_NEAR(std::stod(c[4]), res.stability[s].min_damping_ratio, 1e-12);
+      EXPECT_EQ(c[5], res.stability[s].stable ? "true" : "false");
+    }
+  }
+  // Kp = 0 cannot hold the rotor (seed: K > K_MB is necessary, L425-427).
+  for (size_t i = 1; i < map.size(); ++i)
+    if (std::stod(map[i][0]) == 0.0) {
+      EXPECT_EQ(map[i][5], "false");
+    }
+}
+
+TEST(RootLocus, OneVariableSweepWritesTheRootLocus) {
+  TempDir dir;
+  std::ifstream in(SourcePath("studies/flywheel_rootlocus.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  for (size_t at; (at = text.find("../configs/")) != std::string::npos;)
+    text.replace(at, 11, SourcePath("configs") + "/");
+  text = text.substr(0, text.find("sweep:")) +
+         "sweep:\n  method: grid\n  variables:\n    - {name: kp, path: controllers.0.kp, values: "
+         "[6, 8]}\n";
+  const std::string study = dir.Write("kp.yaml", text);
+  const auto r = RunCli("run " + study + " --out " + dir.File("rl") +
+                        " --set analyses.closed_loop.speeds.points=2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rl = ReadCsv(dir.File("rl/root_locus.csv"));
+  ASSERT_GT(rl.size(), 10u);
+  EXPECT_EQ(rl[0], (std::vector<std::string>{"param", "value", "speed_rpm", "real_per_s",
+                                             "imag_rad_per_s", "mode"}));
+  // Direct: kp 8 at the second speed (20,000 rpm).
+  const Study st = LoadStudy(study, {"controllers.0.kp=8", "analyses.closed_loop.speeds.points=2"});
+  const RunResults res = RunAnalyses(st);
+  const auto& modes = res.closed_campbell.points.back().modes;
+  size_t matched = 0;
+  for (size_t i = 1; i < rl.size(); ++i) {
+    if (rl[i][1] != "8" || std::abs(std::stod(rl[i][2]) - 20000.0) > 1e-6) continue;
+    const int k = std::stoi(rl[i][5]) - 1;
+    ASSERT_LT(k, static_cast<int>(modes.size()));
+    EXPECT_NEAR(std::stod(rl[i][3]), modes[k].lambda.real(), 1e-9 * std::abs(modes[k].lambda));
+    EXPECT_NEAR(std::stod(rl[i][4]), modes[k].lambda.imag(), 1e-9 * std::abs(modes[k].lambda));
+    ++matched;
+  }
+  EXPECT_EQ(matched, modes.size());
+}
+
+}  // namespace
+}  // namespace ambsynth
