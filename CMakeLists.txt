@@ -30,6 +30,10 @@ find_library(UMFPACK_LIB umfpack REQUIRED)
 find_library(AMD_LIB amd REQUIRED)
 find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
 
 set(AMBSYNTH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
@@ -59,7 +63,7 @@ target_link_libraries(ambsynth_core
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
           ${UMFPACK_LIB} ${AMD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACKE_LIB} ${OPENBLAS_LIB}
-          SQLite::SQLite3 Threads::Threads)
+          SQLite::SQLite3 Threads::Threads NLopt::nlopt Ceres::ceres PkgConfig::IPOPT)
 target_compile_options(ambsynth_core PRIVATE ${AMBSYNTH_WARNINGS})
 # Eigen must not silently fall back to its own dense eigen-solvers for us; we call LAPACK directly.
 target_compile_definitions(ambsynth_core PUBLIC EIGEN_MPL2_ONLY)

@@ -16,6 +16,7 @@ PACKAGES=(
   libeigen3-dev liblapacke-dev libopenblas-dev libsuitesparse-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
+  libnlopt-dev coinor-libipopt-dev libceres-dev
 )
 
 missing=()
