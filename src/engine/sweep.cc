@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -62,6 +63,9 @@ class Store {
     if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
       throw std::runtime_error(
           fmt::format("cannot open the result store {}: {}", path, sqlite3_errmsg(db_)));
+    // Readers (a report, a test, another resume check) may hold the database
+    // for a moment: wait for them instead of failing the insert.
+    sqlite3_busy_timeout(db_, 30000);
     Exec("PRAGMA journal_mode=WAL");
     Exec("PRAGMA synchronous=NORMAL");
     Exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
@@ -353,6 +357,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   std::atomic<size_t> next{0};
   std::atomic<int> ok{0}, failed{0}, finished{0};
   std::mutex log_mu;
+  std::exception_ptr store_error;  // a store failure stops the sweep; rethrown after the join
   auto worker = [&](int wid) {
     while (!g_stop.load()) {
       const size_t k = next.fetch_add(1);
@@ -396,7 +401,14 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
       row.started = Iso(t0);
       row.finished = Iso(std::chrono::system_clock::now());
       row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
-      store.Insert(run_id, row);
+      try {
+        store.Insert(run_id, row);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(log_mu);
+        if (!store_error) store_error = std::current_exception();
+        g_stop.store(true);
+        return;
+      }
       const int f = ++finished;
       if (f % std::max<int>(1, static_cast<int>(todo.size()) / 10) == 0 ||
           f == static_cast<int>(todo.size())) {
@@ -410,6 +422,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   for (int w = 1; w < jobs; ++w) threads.emplace_back(worker, w);
   worker(0);
   for (auto& t : threads) t.join();
+  if (store_error) std::rethrow_exception(store_error);
   sum.ok = ok;
   sum.failed = failed;
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());

@@ -56,6 +56,7 @@ int StoreCount(const std::string& db_path) {
     sqlite3_close(db);
     return 0;
   }
+  sqlite3_busy_timeout(db, 1000);
   sqlite3_stmt* st = nullptr;
   int n = 0;
   if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM evaluations", -1, &st, nullptr) == SQLITE_OK &&
@@ -147,11 +148,19 @@ TEST(Sweep, ResumeAfterSigkillGivesTheSameRows) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   int seen = 0;
+  int early_status = 0;
+  bool exited_early = false;
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
     seen = StoreCount(out + "/store.sqlite");
     if (seen >= 20) break;
+    if (waitpid(pid, &early_status, WNOHANG) == pid) {
+      exited_early = true;
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  ASSERT_FALSE(exited_early) << "the sweep exited before it could be killed (status "
+                             << early_status << ")";
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
