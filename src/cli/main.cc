@@ -56,7 +56,7 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
 int Run(const std::string& file, const std::vector<std::string>& sets, std::string out, int jobs,
         bool resume) {
   Study st = LoadStudy(file, sets);
-  if (st.sweep.enabled) {
+  if (st.sweep.enabled || st.optimize.enabled) {
     if (out.empty()) {
       std::string hash_input = ReadFile(file);
       for (const auto& s : sets) hash_input += "\n--set " + s;
@@ -67,7 +67,9 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
     SweepOptions so;
     so.jobs = jobs;
     so.resume = resume;
-    const SweepSummary sum = RunSweep(LoadTree(file, sets), file, out, so);
+    const SweepSummary sum = st.sweep.enabled
+                                 ? RunSweep(LoadTree(file, sets), file, out, so)
+                                 : RunOptimization(LoadTree(file, sets), file, out, so);
     if (sum.interrupted) {
       spdlog::warn(
           "sweep interrupted: the store holds every finished evaluation; continue with\n  ambsynth "
@@ -82,8 +84,8 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
     return 0;
   }
   if (resume)
-    throw InputError(SourceMark{"<command line>", 0, 0}, "--resume needs a study with a sweep",
-                     "--resume");
+    throw InputError(SourceMark{"<command line>", 0, 0},
+                     "--resume needs a study with a sweep or an optimize block", "--resume");
   std::string hash_input = ReadFile(file);
   for (const auto& s : sets) hash_input += "\n--set " + s;
   RunOutputInfo info;

@@ -21,6 +21,7 @@
 
 #include "ambsynth/core/errors.h"
 #include "ambsynth/core/units.h"
+#include "ambsynth/engine/optimize.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
@@ -194,6 +195,88 @@ nlohmann::json Details(const RunResults& res, bool eigenvalues) {
     d["eigenvalues"] = ev;
   }
   return d;
+}
+
+// evaluations.csv, stability_map.csv, root_locus.csv from the store (complete or not).
+std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
+                                    const std::vector<SweepVariable>& variables,
+                                    const std::string& dir) {
+  // Tables from the store (complete or not): evaluations.csv, summary.json.
+  auto rows = store.Rows(run_id);
+  std::set<std::string> metric_names;
+  std::vector<nlohmann::json> metrics;
+  for (const auto& r : rows) {
+    metrics.push_back(nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics));
+    for (const auto& [k, v] : metrics.back().items()) metric_names.insert(k);
+  }
+  const fs::path csv_tmp = fs::path(dir) / ".evaluations.csv.tmp";
+  {
+    std::ofstream f(csv_tmp);
+    f << "eval_id,status";
+    for (const auto& v : variables) f << "," << v.name;
+    for (const auto& m : metric_names) f << "," << m;
+    f << ",message,seconds\n";
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto p = nlohmann::json::parse(rows[i].params);
+      f << rows[i].eval_id << "," << rows[i].status;
+      for (const auto& v : variables) f << "," << Num(p.value(v.name, 0.0));
+      for (const auto& m : metric_names) {
+        f << ",";
+        if (metrics[i].contains(m) && !metrics[i][m].is_null())
+          f << Num(metrics[i][m].get<double>());
+      }
+      std::string msg = rows[i].message;
+      for (char& c : msg)
+        if (c == '"') c = '\'';
+      f << ",\"" << msg << "\"," << Num(rows[i].seconds) << "\n";
+    }
+  }
+  fs::rename(csv_tmp, fs::path(dir) / "evaluations.csv");
+  // stability_map.csv (any sweep with a closed loop) and root_locus.csv (one variable).
+  bool any_stability = false, any_eigs = false;
+  std::vector<nlohmann::json> details;
+  for (const auto& r : rows) {
+    details.push_back(r.details.empty() ? nlohmann::json::object()
+                                        : nlohmann::json::parse(r.details));
+    any_stability |= details.back().contains("stability");
+    any_eigs |= details.back().contains("eigenvalues");
+  }
+  if (any_stability) {
+    const fs::path tmp = fs::path(dir) / ".stability_map.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      for (const auto& v : variables) f << v.name << ",";
+      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable\n";
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!details[i].contains("stability")) continue;
+        const auto p = nlohmann::json::parse(rows[i].params);
+        for (const auto& s : details[i]["stability"]) {
+          for (const auto& v : variables) f << Num(p.value(v.name, 0.0)) << ",";
+          f << Num(s[0].get<double>()) << "," << Num(s[1].get<double>()) << ","
+            << Num(s[2].get<double>()) << "," << (s[3].get<int>() ? "true" : "false") << "\n";
+        }
+      }
+    }
+    fs::rename(tmp, fs::path(dir) / "stability_map.csv");
+  }
+  if (any_eigs) {
+    const fs::path tmp = fs::path(dir) / ".root_locus.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      f << "param,value,speed_rpm,real_per_s,imag_rad_per_s,mode\n";
+      const std::string name = variables.front().name;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!details[i].contains("eigenvalues")) continue;
+        const auto p = nlohmann::json::parse(rows[i].params);
+        for (const auto& e : details[i]["eigenvalues"])
+          f << name << "," << Num(p.value(name, 0.0)) << "," << Num(e[0].get<double>()) << ","
+            << Num(e[1].get<double>()) << "," << Num(e[2].get<double>()) << "," << e[3].get<int>()
+            << "\n";
+      }
+    }
+    fs::rename(tmp, fs::path(dir) / "root_locus.csv");
+  }
+  return rows;
 }
 
 }  // namespace
@@ -427,81 +510,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   sum.failed = failed;
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());
 
-  // Tables from the store (complete or not): evaluations.csv, summary.json.
-  const auto rows = store.Rows(run_id);
-  std::set<std::string> metric_names;
-  std::vector<nlohmann::json> metrics;
-  for (const auto& r : rows) {
-    metrics.push_back(nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics));
-    for (const auto& [k, v] : metrics.back().items()) metric_names.insert(k);
-  }
-  const fs::path csv_tmp = fs::path(dir) / ".evaluations.csv.tmp";
-  {
-    std::ofstream f(csv_tmp);
-    f << "eval_id,status";
-    for (const auto& v : spec.variables) f << "," << v.name;
-    for (const auto& m : metric_names) f << "," << m;
-    f << ",message,seconds\n";
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const auto p = nlohmann::json::parse(rows[i].params);
-      f << rows[i].eval_id << "," << rows[i].status;
-      for (const auto& v : spec.variables) f << "," << Num(p.value(v.name, 0.0));
-      for (const auto& m : metric_names) {
-        f << ",";
-        if (metrics[i].contains(m) && !metrics[i][m].is_null())
-          f << Num(metrics[i][m].get<double>());
-      }
-      std::string msg = rows[i].message;
-      for (char& c : msg)
-        if (c == '"') c = '\'';
-      f << ",\"" << msg << "\"," << Num(rows[i].seconds) << "\n";
-    }
-  }
-  fs::rename(csv_tmp, fs::path(dir) / "evaluations.csv");
-  // stability_map.csv (any sweep with a closed loop) and root_locus.csv (one variable).
-  bool any_stability = false, any_eigs = false;
-  std::vector<nlohmann::json> details;
-  for (const auto& r : rows) {
-    details.push_back(r.details.empty() ? nlohmann::json::object()
-                                        : nlohmann::json::parse(r.details));
-    any_stability |= details.back().contains("stability");
-    any_eigs |= details.back().contains("eigenvalues");
-  }
-  if (any_stability) {
-    const fs::path tmp = fs::path(dir) / ".stability_map.csv.tmp";
-    {
-      std::ofstream f(tmp);
-      for (const auto& v : spec.variables) f << v.name << ",";
-      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable\n";
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (!details[i].contains("stability")) continue;
-        const auto p = nlohmann::json::parse(rows[i].params);
-        for (const auto& s : details[i]["stability"]) {
-          for (const auto& v : spec.variables) f << Num(p.value(v.name, 0.0)) << ",";
-          f << Num(s[0].get<double>()) << "," << Num(s[1].get<double>()) << ","
-            << Num(s[2].get<double>()) << "," << (s[3].get<int>() ? "true" : "false") << "\n";
-        }
-      }
-    }
-    fs::rename(tmp, fs::path(dir) / "stability_map.csv");
-  }
-  if (any_eigs) {
-    const fs::path tmp = fs::path(dir) / ".root_locus.csv.tmp";
-    {
-      std::ofstream f(tmp);
-      f << "param,value,speed_rpm,real_per_s,imag_rad_per_s,mode\n";
-      const std::string name = spec.variables.front().name;
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (!details[i].contains("eigenvalues")) continue;
-        const auto p = nlohmann::json::parse(rows[i].params);
-        for (const auto& e : details[i]["eigenvalues"])
-          f << name << "," << Num(p.value(name, 0.0)) << "," << Num(e[0].get<double>()) << ","
-            << Num(e[1].get<double>()) << "," << Num(e[2].get<double>()) << "," << e[3].get<int>()
-            << "\n";
-      }
-    }
-    fs::rename(tmp, fs::path(dir) / "root_locus.csv");
-  }
+  const auto rows = WriteTables(store, run_id, spec.variables, dir);
   nlohmann::json j;
   j["study"] = base.name;
   j["run_id"] = run_id;
@@ -514,6 +523,184 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
                 {"failed", std::count_if(rows.begin(), rows.end(),
                                          [](const auto& r) { return r.status == "failed"; })},
                 {"complete", rows.size() == candidates.size()}};
+  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
+  std::ofstream(js_tmp) << j.dump(2) << '\n';
+  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  return sum;
+}
+
+namespace {
+
+double ConstraintValue(const MetricBound& b, const std::map<std::string, double>& m, bool lower) {
+  auto it = m.find(b.metric);
+  if (it == m.end() || !std::isfinite(it->second)) return 1.0;  // missing: violated
+  if (lower) return (b.min - it->second) / std::max(1.0, std::abs(b.min));
+  return (it->second - b.max) / std::max(1.0, std::abs(b.max));
+}
+
+}  // namespace
+
+SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,
+                             const std::string& dir, const SweepOptions& opt) {
+  const Study base = ParseStudy(root, study_file);
+  if (!base.optimize.enabled)
+    throw std::logic_error("RunOptimization: the study has no optimize block");
+  const OptimizeSpec& spec = base.optimize;
+  for (const auto& var : spec.variables)
+    for (const auto& p : var.paths) {
+      ConfigNode copy = root;
+      try {
+        ApplyOverride(&copy, p, Num(var.values[2]));
+        ParseStudy(copy, study_file);
+      } catch (const InputError& e) {
+        throw InputError(
+            var.mark,
+            fmt::format("optimize variable '{}': path '{}': {}", var.name, p, e.message()), "path",
+            p);
+      }
+    }
+  if (fs::exists(dir) && !opt.resume)
+    throw InputError(SourceMark{"<command line>", 0, 0},
+                     fmt::format("run directory {} exists; add --resume to continue it", dir),
+                     "--out", dir);
+  fs::create_directories(dir);
+  Store store((fs::path(dir) / "store.sqlite").string());
+  std::string run_id = store.Meta("run_id");
+  if (run_id.empty()) {
+    run_id = fs::path(dir).filename().string();
+    store.SetMeta("run_id", run_id);
+    store.SetMeta("study", base.name);
+  }
+  std::map<int, Store::Row> stored;
+  for (auto& r : store.Rows(run_id)) stored[r.eval_id] = r;
+  SweepSummary sum;
+  int next_id = 0;
+  std::vector<double> memo_x;
+  std::map<std::string, double> memo_m;
+  bool memo_ok = false;
+  auto evaluate = [&](const std::vector<double>& x) {
+    if (x == memo_x) return;
+    nlohmann::json params = nlohmann::json::object();
+    for (size_t v = 0; v < spec.variables.size(); ++v) params[spec.variables[v].name] = x[v];
+    const int id = next_id++;
+    memo_x = x;
+    memo_m.clear();
+    auto it = stored.find(id);
+    if (it != stored.end() && it->second.params == params.dump()) {  // replay
+      memo_ok = it->second.status == "ok";
+      const nlohmann::json stored_metrics = nlohmann::json::parse(it->second.metrics);
+      for (const auto& [k, v] : stored_metrics.items())
+        if (!v.is_null()) memo_m[k] = v.get<double>();
+      ++sum.skipped;
+      return;
+    }
+    if (g_stop.load()) throw std::runtime_error("stopped");
+    const auto t0 = std::chrono::system_clock::now();
+    const auto s0 = std::chrono::steady_clock::now();
+    Store::Row row;
+    row.eval_id = id;
+    row.params = params.dump();
+    row.worker = 0;
+    try {
+      ConfigNode tree = root;
+      for (size_t v = 0; v < spec.variables.size(); ++v)
+        for (const auto& p : spec.variables[v].paths) ApplyOverride(&tree, p, Num(x[v]));
+      Study st = ParseStudy(tree, study_file);
+      st.optimize.enabled = false;
+      const RunResults res = RunAnalyses(st);
+      memo_m = Metrics(st, res);
+      nlohmann::json mj = nlohmann::json::object();
+      for (const auto& [k, v] : memo_m)
+        mj[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      row.metrics = mj.dump();
+      row.details = Details(res, false).dump();
+      row.status = "ok";
+      memo_ok = true;
+      ++sum.ok;
+    } catch (const std::exception& e) {
+      row.metrics = "{}";
+      row.status = "failed";
+      row.message = e.what();
+      memo_ok = false;
+      ++sum.failed;
+    }
+    row.started = Iso(t0);
+    row.finished = Iso(std::chrono::system_clock::now());
+    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    store.Insert(run_id, row);
+  };
+  OptimizationProblem prob;
+  for (const auto& v : spec.variables) {
+    prob.lower.push_back(v.values[0]);
+    prob.upper.push_back(v.values[1]);
+    prob.x0.push_back(v.values[2]);
+  }
+  prob.objective = [&](const std::vector<double>& x) {
+    evaluate(x);
+    auto it = memo_m.find(spec.objective);
+    if (!memo_ok || it == memo_m.end() || !std::isfinite(it->second)) return 1e30;
+    return spec.maximize ? -it->second : it->second;
+  };
+  for (const auto& b : spec.constraints)
+    for (bool lower : {true, false}) {
+      if ((lower && !b.has_min) || (!lower && !b.has_max)) continue;
+      prob.constraints.push_back([&, b, lower](const std::vector<double>& x) {
+        evaluate(x);
+        return memo_ok ? ConstraintValue(b, memo_m, lower) : 1.0;
+      });
+    }
+  OptimizerOptions oo;
+  oo.algorithm = spec.algorithm;
+  oo.polish = spec.polish;
+  oo.max_evaluations = spec.max_evaluations;
+  oo.seed = spec.seed;
+  oo.constraint_tolerance = 1e-6;
+  spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations", base.name,
+               spec.algorithm, spec.variables.size(), spec.max_evaluations);
+  std::string message;
+  try {
+    message = Optimize(prob, oo).message;
+  } catch (const std::runtime_error& e) {
+    if (!g_stop.load()) throw;
+    sum.interrupted = true;
+  }
+  const auto rows = WriteTables(store, run_id, spec.variables, dir);
+  sum.total = static_cast<int>(rows.size());
+  // Best feasible stored evaluation.
+  nlohmann::json best = nullptr;
+  double best_f = std::numeric_limits<double>::infinity();
+  for (const auto& r : rows) {
+    if (r.status != "ok") continue;
+    std::map<std::string, double> m;
+    const nlohmann::json rm = nlohmann::json::parse(r.metrics);
+    for (const auto& [k, v] : rm.items())
+      if (!v.is_null()) m[k] = v.get<double>();
+    bool feasible = m.count(spec.objective) > 0;
+    for (const auto& b : spec.constraints) {
+      if (b.has_min && ConstraintValue(b, m, true) > 1e-6) feasible = false;
+      if (b.has_max && ConstraintValue(b, m, false) > 1e-6) feasible = false;
+    }
+    if (!feasible) continue;
+    const double f = spec.maximize ? -m[spec.objective] : m[spec.objective];
+    if (f < best_f) {
+      best_f = f;
+      best = {{"eval_id", r.eval_id},
+              {"parameters", nlohmann::json::parse(r.params)},
+              {"objective", m[spec.objective]},
+              {"metrics", nlohmann::json::parse(r.metrics)}};
+    }
+  }
+  nlohmann::json j;
+  j["study"] = base.name;
+  j["run_id"] = run_id;
+  j["study_file"] = study_file;
+  j["optimize"] = {{"algorithm", spec.algorithm},
+                   {"objective", spec.objective},
+                   {"direction", spec.maximize ? "maximize" : "minimize"},
+                   {"evaluations", rows.size()},
+                   {"message", message},
+                   {"complete", !sum.interrupted}};
+  j["optimum"] = best;
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");

@@ -547,6 +547,14 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (const ConfigNode* n = r.Node("sweep")) {
     st.sweep = ParseSweep(*n);
   }
+  if (const ConfigNode* n = r.Node("optimize")) {
+    st.optimize = ParseOptimize(*n);
+    if (st.sweep.enabled) {
+      const SourceMark* km = root.KeyMark("optimize");
+      throw InputError(km ? *km : n->mark(), "a study has a sweep or an optimize block, not both",
+                       "optimize");
+    }
+  }
   if (const ConfigNode* n = r.Node("disturbances")) {
     st.disturbances = ParseDisturbances(*n, st.model, st.bearings);
   }

@@ -78,4 +78,60 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   return s;
 }
 
+OptimizeSpec ParseOptimize(const ConfigNode& node) {
+  OptimizeSpec o;
+  o.enabled = true;
+  MapReader r(node, "optimize");
+  o.algorithm = r.Choice(
+      "algorithm", {"DIRECT_L", "CRS2", "ISRES", "COBYLA", "BOBYQA", "SBPLX", "IPOPT"}, "COBYLA");
+  o.polish = r.Bool("polish", false);
+  o.max_evaluations = r.Int("max_evaluations", 200);
+  if (o.max_evaluations < 1) r.Fail("max_evaluations", "must be at least 1");
+  o.seed = r.Int("seed", 1);
+  std::set<std::string> names;
+  for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
+    MapReader v(item, "optimize variable");
+    SweepVariable var;
+    var.mark = item.mark();
+    var.name = v.String("name");
+    if (!names.insert(var.name).second) v.Fail("name", "duplicate variable name");
+    if (v.Has("path") == v.Has("paths")) v.Fail("path", "give 'path' or 'paths'");
+    if (const ConfigNode* p = v.Node("path")) var.paths.push_back(ScalarString(*p, "path"));
+    if (const ConfigNode* p = v.Node("paths"))
+      for (const auto& x : RequireSeq(*p, "paths").items())
+        var.paths.push_back(ScalarString(x, "paths"));
+    const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
+    if (!(to > from)) v.Fail("to", "must be above 'from'");
+    const double start = v.Quantity("start", dim::None(), 0.5 * (from + to));
+    if (!(start >= from && start <= to)) v.Fail("start", "must lie within [from, to]");
+    var.values = {from, to, start};
+    v.Finish();
+    o.variables.push_back(var);
+  }
+  if (o.variables.empty()) r.Fail("variables", "list at least one variable");
+  {
+    MapReader ob(r.RequiredNode("objective"), "optimize.objective");
+    o.objective = ob.String("metric");
+    o.maximize = ob.Choice("direction", {"minimize", "maximize"}, "minimize") == "maximize";
+    ob.Finish();
+  }
+  if (const ConfigNode* c = r.Node("constraints")) {
+    for (const auto& item : RequireSeq(*c, "constraints").items()) {
+      MapReader cr(item, "optimize constraint");
+      MetricBound b;
+      b.mark = item.mark();
+      b.metric = cr.String("metric");
+      b.has_min = cr.Has("min");
+      b.has_max = cr.Has("max");
+      if (!b.has_min && !b.has_max) cr.Fail("metric", "give 'min' or 'max' (or both)");
+      b.min = cr.Quantity("min", dim::None(), 0.0);
+      b.max = cr.Quantity("max", dim::None(), 0.0);
+      cr.Finish();
+      o.constraints.push_back(b);
+    }
+  }
+  r.Finish();
+  return o;
+}
+
 }  // namespace ambsynth

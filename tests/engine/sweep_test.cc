@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -208,6 +209,31 @@ TEST(Sweep, BadVariablePathIsAnInputErrorAtTheVariable) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("sweep variable 'ka'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(study + ":17:"), std::string::npos) << r.err;
+}
+
+// An `optimize` block through the CLI: COBYLA maximises the first natural
+// frequency subject to f1 <= 30 Hz (tests/engine/data/optimize_small.yaml), so
+// the optimum is on the constraint; --resume replays the store (no new rows,
+// the same optimum).
+TEST(Optimize, StudyFindsTheConstrainedOptimumAndResumeReplays) {
+  TempDir dir;
+  const std::string study = SourcePath("tests/engine/data/optimize_small.yaml");
+  const std::string out = dir.File("opt");
+  const auto r = RunCli("run " + study + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto summary = [&]() {
+    std::ifstream in(out + "/summary.json");
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json j = summary();
+  ASSERT_FALSE(j["optimum"].is_null()) << j.dump(2);
+  EXPECT_NEAR(j["optimum"]["objective"].get<double>(), 30.0, 1e-3);
+  const size_t rows = StoreRows(out + "/store.sqlite").size();
+  EXPECT_GT(rows, 3u);
+  const auto again = RunCli("run " + study + " --out " + out + " --resume");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(StoreRows(out + "/store.sqlite").size(), rows);
+  EXPECT_EQ(summary()["optimum"], j["optimum"]);
 }
 
 }  // namespace

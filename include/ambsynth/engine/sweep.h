@@ -73,6 +73,18 @@ void CheckSweep(const ConfigNode& root, const std::string& study_file);
 SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
                       const SweepOptions& options);
 
+/// Runs the study's `optimize` block (study/sweep_config.h) into `dir`: every
+/// objective evaluation is a row of the same store (eval_id in evaluation
+/// order); the optimisers are deterministic for a seed, so `--resume` replays
+/// the stored rows (same ids and parameters) without evaluating them again and
+/// continues. A failed evaluation counts as infeasible with objective 1e30.
+/// A constraint {metric, min, max} is g = (min - m) / max(1, |min|) <= 0 and
+/// g = (m - max) / max(1, |max|) <= 0. summary.json gets `optimum` (the best
+/// feasible stored evaluation: eval_id, parameters, objective, metrics) or
+/// null. Evaluations run one at a time (`--jobs` does not apply).
+SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,
+                             const std::string& dir, const SweepOptions& options);
+
 /// Asks a running sweep to stop after the evaluations in flight (signal-safe).
 void RequestSweepStop();
 

@@ -129,7 +129,8 @@ struct Study {
   FrequencyResponseSpec frequency_response;
   DisturbanceSpec disturbances;
   HarmonicResponseSpec harmonic_response;
-  SweepSpec sweep;  ///< `sweep` (engine/sweep.h)
+  SweepSpec sweep;        ///< `sweep` (engine/sweep.h)
+  OptimizeSpec optimize;  ///< `optimize` (engine/sweep.h)
 };
 
 /// Builds the typed study from a merged tree (after overrides).

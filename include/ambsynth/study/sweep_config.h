@@ -29,4 +29,35 @@ struct SweepSpec {
 /// Parses `sweep` (variables' paths are checked against the study by the caller).
 SweepSpec ParseSweep(const ConfigNode& node);
 
+/// A bound on a named metric: min <= metric <= max (either may be absent).
+struct MetricBound {
+  std::string metric;
+  bool has_min = false, has_max = false;
+  double min = 0.0, max = 0.0;
+  SourceMark mark;
+};
+
+/// The study's `optimize` block (engine/sweep.h):
+///   optimize:
+///     algorithm: COBYLA        # DIRECT_L, CRS2, ISRES, COBYLA, BOBYQA, SBPLX, IPOPT
+///     polish: false            # local polishing after a global algorithm
+///     max_evaluations: 200
+///     seed: 1
+///     variables: [{name, path | paths, from, to, start}]   # start: default mid-range
+///     objective: {metric: voltage.peak_max_V, direction: minimize | maximize}
+///     constraints: [{metric: stability.stable, min: 1}, {metric: voltage.margin_min, min: 0.2}]
+struct OptimizeSpec {
+  bool enabled = false;
+  std::string algorithm = "COBYLA";
+  bool polish = false;
+  int max_evaluations = 200;
+  int seed = 1;
+  std::vector<SweepVariable> variables;  ///< values = {from, to, start}
+  std::string objective;
+  bool maximize = false;
+  std::vector<MetricBound> constraints;
+};
+
+OptimizeSpec ParseOptimize(const ConfigNode& node);
+
 }  // namespace ambsynth
