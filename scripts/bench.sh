@@ -7,3 +7,4 @@ bash scripts/setup.sh
 ./build/tests/bench_campbell --benchmark_counters_tabular=true "$@"
 ./build/tests/bench_closed_loop --benchmark_counters_tabular=true "$@"
 ./build/tests/bench_harmonic --benchmark_counters_tabular=true "$@"
+./build/tests/bench_sweep --benchmark_counters_tabular=true "$@"

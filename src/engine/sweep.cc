@@ -26,6 +26,14 @@
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
+// Sweeps and optimisations run every evaluation with single-threaded BLAS:
+// OpenBLAS's own threads oversubscribe the cores when several evaluations run
+// at once (measured: --jobs 2 was 2x slower than --jobs 1 on 2 cores), and its
+// multi-threaded reductions round differently from the single-threaded ones
+// (last digits), so one fixed thread count keeps the stored rows identical for
+// any --jobs.
+extern "C" void openblas_set_num_threads(int);
+
 namespace ambsynth {
 
 namespace fs = std::filesystem;
@@ -502,6 +510,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   };
   std::vector<std::thread> threads;
   const int jobs = std::max(1, opt.jobs);
+  openblas_set_num_threads(1);
   for (int w = 1; w < jobs; ++w) threads.emplace_back(worker, w);
   worker(0);
   for (auto& t : threads) t.join();
@@ -655,6 +664,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.max_evaluations = spec.max_evaluations;
   oo.seed = spec.seed;
   oo.constraint_tolerance = 1e-6;
+  openblas_set_num_threads(1);
   spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations", base.name,
                spec.algorithm, spec.variables.size(), spec.max_evaluations);
   std::string message;

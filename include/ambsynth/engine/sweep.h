@@ -31,7 +31,9 @@
 // evaluation: run_id, eval_id, params (JSON), metrics (JSON), status (ok |
 // failed), message, started, finished (UTC ISO 8601), worker. Each row is
 // committed on its own, so a killed run loses only the evaluations in flight;
-// `--resume` reopens the store and evaluates only the missing ids. A failed
+// `--resume` reopens the store and evaluates only the missing ids. Every
+// evaluation runs with single-threaded BLAS, so the rows do not depend on
+// --jobs (multi-threaded BLAS rounds differently in the last digits). A failed
 // evaluation (bad geometry, a solver failure) is a row with status failed and
 // its message; the sweep goes on. At the end `evaluations.csv` (eval_id,
 // status, one column per parameter, one per metric, message, seconds; sorted
