@@ -70,8 +70,13 @@ ClosedLoopModalSolver::~ClosedLoopModalSolver() = default;
 Eigen::MatrixXd ClosedLoopModalSolver::ReducedMatrix(double omega, int m, Eigen::MatrixXd* Bout,
                                                      Eigen::MatrixXd* Cout, Eigen::MatrixXd* Dout,
                                                      Eigen::MatrixXd* Tout) const {
+  return Reduce(AssembleClosedLoop(def_, omega), m, Bout, Cout, Dout, Tout);
+}
+
+Eigen::MatrixXd ClosedLoopModalSolver::Reduce(const ClosedLoopBlocks& b, int m,
+                                              Eigen::MatrixXd* Bout, Eigen::MatrixXd* Cout,
+                                              Eigen::MatrixXd* Dout, Eigen::MatrixXd* Tout) const {
   if (m <= 0 || m > n_) m = n_;
-  const ClosedLoopBlocks b = AssembleClosedLoop(def_, omega);
   const Eigen::MatrixXd P = phi_.leftCols(m);
   const Eigen::VectorXd S = scale_.head(m);
   const Eigen::VectorXd Sinv = S.cwiseInverse();
@@ -113,12 +118,11 @@ Eigen::MatrixXd ClosedLoopModalSolver::ReducedMatrix(double omega, int m, Eigen:
   return A;
 }
 
-ClosedLoopModalSolver::Eig ClosedLoopModalSolver::SolveLevel(double omega, int m,
+ClosedLoopModalSolver::Eig ClosedLoopModalSolver::SolveLevel(const ClosedLoopBlocks& b, int m,
                                                              bool vectors) const {
   Eig r;
   r.m = m;
-  r.A = ReducedMatrix(omega, m);
-  const ClosedLoopBlocks b = AssembleClosedLoop(def_, omega);
+  r.A = Reduce(b, m);
   r.nw = b.nw();
   r.states = b.states();
   r.w_states = b.w_states;
@@ -137,7 +141,9 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
     res.message = message_;
     return out;
   }
-  const Eig fine = SolveLevel(omega, n_, true);
+  // One assembly serves both levels of the convergence check.
+  const ClosedLoopBlocks loop = AssembleClosedLoop(def_, omega);
+  const Eig fine = SolveLevel(loop, n_, true);
   out.states = fine.states;
   out.reduced_states = static_cast<int>(fine.A.rows());
   if (fine.e.info != 0) {
@@ -147,7 +153,7 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
   }
   Eigen::VectorXcd coarse;
   if (n_check_ > 0 && n_check_ < n_) {
-    const Eig c = SolveLevel(omega, n_check_, false);
+    const Eig c = SolveLevel(loop, n_check_, false);
     if (c.e.info == 0) coarse = c.e.values;
   }
   const int m = fine.m, nw = fine.nw;

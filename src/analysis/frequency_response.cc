@@ -16,26 +16,52 @@ std::string IsoZone(double peak) {
   return "D";
 }
 
-std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega,
-                                      const std::vector<double>& w) {
-  const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega));
-  std::vector<int> in, out;
-  std::vector<AxisResponse> res;
+namespace {
+
+// Per bearing axis: (inject -> ctrl_in) for sensitivity, (force at the rotor
+// node -> bearing displacement) for compliance.
+std::vector<SignalPair> AxisPairs(const ClosedLoopDefinition& def, bool compliance) {
+  std::vector<SignalPair> pairs;
   for (const auto& b : def.bearings)
     for (const char* a : {"x", "y"}) {
       const std::string p = b.name + "." + a;
-      in.push_back(FindSignal(d.inputs, "inject." + p));
-      out.push_back(FindSignal(d.outputs, "ctrl_in." + p));
-      AxisResponse r;
-      r.bearing = b.name;
-      r.axis = a;
-      for (double wk : w) r.freq_hz.push_back(wk / kTwoPi);
-      res.push_back(r);
+      if (compliance)
+        pairs.push_back({"force.n" + std::to_string(b.rotor_node + 1) + "." + a, "disp." + p});
+      else
+        pairs.push_back({"inject." + p, "ctrl_in." + p});
     }
-  const auto h = FrequencyResponse(d, w, in, out);
-  for (size_t k = 0; k < w.size(); ++k)
-    for (size_t j = 0; j < res.size(); ++j) res[j].value.push_back(h[k](j, j));
-  return res;
+  return pairs;
+}
+
+// Names pair responses by bearing and axis (same order as AxisPairs).
+std::vector<AxisResponse> ByAxis(std::vector<AxisResponse> r, const ClosedLoopDefinition& def) {
+  size_t k = 0;
+  for (const auto& b : def.bearings)
+    for (const char* a : {"x", "y"}) {
+      r[k].bearing = b.name;
+      r[k].axis = a;
+      ++k;
+    }
+  return r;
+}
+
+}  // namespace
+
+std::vector<AxisResponse> Sensitivity(const ClosedLoopDefinition& def, double omega,
+                                      const std::vector<double>& w) {
+  return ByAxis(PairResponses(def, omega, w, AxisPairs(def, false)), def);
+}
+
+void SensitivityAndCompliance(const ClosedLoopDefinition& def, double omega,
+                              const std::vector<double>& w, std::vector<AxisResponse>* sensitivity,
+                              std::vector<AxisResponse>* compliance) {
+  std::vector<SignalPair> pairs = AxisPairs(def, false);
+  const size_t n = pairs.size();
+  for (const auto& p : AxisPairs(def, true)) pairs.push_back(p);
+  std::vector<AxisResponse> all =
+      PairResponses(def, omega, w, pairs);  // one factorisation per frequency
+  *sensitivity = ByAxis(std::vector<AxisResponse>(all.begin(), all.begin() + n), def);
+  *compliance = ByAxis(std::vector<AxisResponse>(all.begin() + n, all.end()), def);
 }
 
 std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s) {
@@ -107,20 +133,7 @@ std::vector<AxisResponse> PairResponses(const ClosedLoopDefinition& def, double 
 
 std::vector<AxisResponse> DynamicCompliance(const ClosedLoopDefinition& def, double omega,
                                             const std::vector<double>& w) {
-  std::vector<SignalPair> pairs;
-  for (const auto& b : def.bearings)
-    for (const char* a : {"x", "y"})
-      pairs.push_back(
-          {"force.n" + std::to_string(b.rotor_node + 1) + "." + a, "disp." + b.name + "." + a});
-  std::vector<AxisResponse> res = PairResponses(def, omega, w, pairs);
-  size_t k = 0;
-  for (const auto& b : def.bearings)
-    for (const char* a : {"x", "y"}) {
-      res[k].bearing = b.name;
-      res[k].axis = a;
-      ++k;
-    }
-  return res;
+  return ByAxis(PairResponses(def, omega, w, AxisPairs(def, true)), def);
 }
 
 }  // namespace ambsynth

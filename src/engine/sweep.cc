@@ -287,6 +287,96 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
   return rows;
 }
 
+// One evaluation: the candidate's values at its variables' paths, then parse,
+// run and publish metrics. Fills `row` (params, metrics, details, status,
+// message, timings); returns the metrics (empty when the evaluation failed).
+std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string& study_file,
+                                       const std::vector<SweepVariable>& vars,
+                                       const std::vector<double>& x, bool eigenvalues,
+                                       Store::Row* row) {
+  const auto t0 = std::chrono::system_clock::now();
+  const auto s0 = std::chrono::steady_clock::now();
+  nlohmann::json params = nlohmann::json::object();
+  for (size_t v = 0; v < vars.size(); ++v) params[vars[v].name] = x[v];
+  row->params = params.dump();
+  std::map<std::string, double> metrics;
+  try {
+    ConfigNode tree = root;
+    for (size_t v = 0; v < vars.size(); ++v)
+      for (const auto& p : vars[v].paths) ApplyOverride(&tree, p, Num(x[v]));
+    Study st = ParseStudy(tree, study_file);
+    st.sweep.enabled = false;
+    st.optimize.enabled = false;
+    const RunResults res = RunAnalyses(st);
+    metrics = Metrics(st, res);
+    nlohmann::json mj = nlohmann::json::object();
+    for (const auto& [name, value] : metrics)
+      mj[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+    row->metrics = mj.dump();
+    row->details = Details(res, eigenvalues).dump();
+    row->status = "ok";
+  } catch (const InputError& e) {
+    row->metrics = "{}";
+    row->status = "failed";
+    row->message = e.message();
+    metrics.clear();
+  } catch (const std::exception& e) {
+    row->metrics = "{}";
+    row->status = "failed";
+    row->message = e.what();
+    metrics.clear();
+  }
+  row->started = Iso(t0);
+  row->finished = Iso(std::chrono::system_clock::now());
+  row->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  return metrics;
+}
+
+// Every variable's paths must resolve and give a valid study with the value
+// values[value_index] (errors at the variable).
+void CheckVariables(const ConfigNode& root, const std::string& study_file,
+                    const std::vector<SweepVariable>& vars, size_t value_index, const char* what) {
+  for (const auto& var : vars)
+    for (const auto& p : var.paths) {
+      ConfigNode copy = root;
+      try {
+        ApplyOverride(&copy, p, Num(var.values.at(value_index)));
+        ParseStudy(copy, study_file);
+      } catch (const InputError& e) {
+        throw InputError(
+            var.mark,
+            fmt::format("{} variable '{}': path '{}': {}", what, var.name, p, e.message()), "path",
+            p);
+      }
+    }
+}
+
+// Creates `dir` (or, with resume, reopens it) and returns the run id of its store.
+std::string OpenRun(Store* store, const std::string& dir, const std::string& study,
+                    const std::string& study_file) {
+  std::string run_id = store->Meta("run_id");
+  if (run_id.empty()) {
+    run_id = fs::path(dir).filename().string();
+    store->SetMeta("run_id", run_id);
+    store->SetMeta("study", study);
+    store->SetMeta("study_file", study_file);
+  } else if (store->Meta("study") != study) {
+    throw InputError(
+        SourceMark{"<command line>", 0, 0},
+        fmt::format("--resume: the store in {} belongs to study '{}'", dir, store->Meta("study")),
+        "--out", dir);
+  }
+  return run_id;
+}
+
+void RefuseExistingRun(const std::string& dir, bool resume) {
+  if (fs::exists(dir) && !resume)
+    throw InputError(SourceMark{"<command line>", 0, 0},
+                     fmt::format("run directory {} exists; add --resume to continue it", dir),
+                     "--out", dir);
+  fs::create_directories(dir);
+}
+
 }  // namespace
 
 void RequestSweepStop() { g_stop.store(true); }
@@ -394,19 +484,7 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
 }
 
 void CheckSweep(const ConfigNode& root, const std::string& study_file) {
-  const Study base = ParseStudy(root, study_file);
-  for (const auto& var : base.sweep.variables)
-    for (const auto& p : var.paths) {
-      ConfigNode copy = root;
-      try {
-        ApplyOverride(&copy, p, Num(var.values.front()));
-        ParseStudy(copy, study_file);
-      } catch (const InputError& e) {
-        throw InputError(
-            var.mark, fmt::format("sweep variable '{}': path '{}': {}", var.name, p, e.message()),
-            "path", p);
-      }
-    }
+  CheckVariables(root, study_file, ParseStudy(root, study_file).sweep.variables, 0, "sweep");
 }
 
 SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
@@ -415,25 +493,10 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   if (!base.sweep.enabled) throw std::logic_error("RunSweep: the study has no sweep");
   const SweepSpec& spec = base.sweep;
   const auto candidates = SweepCandidates(spec);
-  CheckSweep(root, study_file);
-  if (fs::exists(dir) && !opt.resume)
-    throw InputError(SourceMark{"<command line>", 0, 0},
-                     fmt::format("run directory {} exists; add --resume to continue it", dir),
-                     "--out", dir);
-  fs::create_directories(dir);
+  CheckVariables(root, study_file, spec.variables, 0, "sweep");
+  RefuseExistingRun(dir, opt.resume);
   Store store((fs::path(dir) / "store.sqlite").string());
-  std::string run_id = store.Meta("run_id");
-  if (run_id.empty()) {
-    run_id = fs::path(dir).filename().string();
-    store.SetMeta("run_id", run_id);
-    store.SetMeta("study", base.name);
-    store.SetMeta("study_file", study_file);
-  } else if (store.Meta("study") != base.name) {
-    throw InputError(
-        SourceMark{"<command line>", 0, 0},
-        fmt::format("--resume: the store in {} belongs to study '{}'", dir, store.Meta("study")),
-        "--out", dir);
-  }
+  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
   const std::set<int> done = store.Completed(run_id);
   SweepSummary sum;
   sum.total = static_cast<int>(candidates.size());
@@ -454,44 +517,11 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
       const size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       const int id = todo[k];
-      const auto t0 = std::chrono::system_clock::now();
-      const auto s0 = std::chrono::steady_clock::now();
-      nlohmann::json params = nlohmann::json::object();
-      for (size_t v = 0; v < spec.variables.size(); ++v)
-        params[spec.variables[v].name] = candidates[id][v];
       Store::Row row;
       row.eval_id = id;
-      row.params = params.dump();
       row.worker = wid;
-      try {
-        ConfigNode tree = root;
-        for (size_t v = 0; v < spec.variables.size(); ++v)
-          for (const auto& p : spec.variables[v].paths)
-            ApplyOverride(&tree, p, Num(candidates[id][v]));
-        Study st = ParseStudy(tree, study_file);
-        st.sweep.enabled = false;
-        const RunResults res = RunAnalyses(st);
-        nlohmann::json mj = nlohmann::json::object();
-        for (const auto& [name, value] : Metrics(st, res))
-          mj[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-        row.metrics = mj.dump();
-        row.details = Details(res, spec.variables.size() == 1).dump();
-        row.status = "ok";
-        ++ok;
-      } catch (const InputError& e) {
-        row.metrics = "{}";
-        row.status = "failed";
-        row.message = e.message();
-        ++failed;
-      } catch (const std::exception& e) {
-        row.metrics = "{}";
-        row.status = "failed";
-        row.message = e.what();
-        ++failed;
-      }
-      row.started = Iso(t0);
-      row.finished = Iso(std::chrono::system_clock::now());
-      row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+      Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1, &row);
+      ++(row.status == "ok" ? ok : failed);
       try {
         store.Insert(run_id, row);
       } catch (...) {
@@ -555,31 +585,10 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   if (!base.optimize.enabled)
     throw std::logic_error("RunOptimization: the study has no optimize block");
   const OptimizeSpec& spec = base.optimize;
-  for (const auto& var : spec.variables)
-    for (const auto& p : var.paths) {
-      ConfigNode copy = root;
-      try {
-        ApplyOverride(&copy, p, Num(var.values[2]));
-        ParseStudy(copy, study_file);
-      } catch (const InputError& e) {
-        throw InputError(
-            var.mark,
-            fmt::format("optimize variable '{}': path '{}': {}", var.name, p, e.message()), "path",
-            p);
-      }
-    }
-  if (fs::exists(dir) && !opt.resume)
-    throw InputError(SourceMark{"<command line>", 0, 0},
-                     fmt::format("run directory {} exists; add --resume to continue it", dir),
-                     "--out", dir);
-  fs::create_directories(dir);
+  CheckVariables(root, study_file, spec.variables, 2, "optimize");
+  RefuseExistingRun(dir, opt.resume);
   Store store((fs::path(dir) / "store.sqlite").string());
-  std::string run_id = store.Meta("run_id");
-  if (run_id.empty()) {
-    run_id = fs::path(dir).filename().string();
-    store.SetMeta("run_id", run_id);
-    store.SetMeta("study", base.name);
-  }
+  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
   std::map<int, Store::Row> stored;
   for (auto& r : store.Rows(run_id)) stored[r.eval_id] = r;
   SweepSummary sum;
@@ -604,38 +613,12 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       return;
     }
     if (g_stop.load()) throw std::runtime_error("stopped");
-    const auto t0 = std::chrono::system_clock::now();
-    const auto s0 = std::chrono::steady_clock::now();
     Store::Row row;
     row.eval_id = id;
-    row.params = params.dump();
     row.worker = 0;
-    try {
-      ConfigNode tree = root;
-      for (size_t v = 0; v < spec.variables.size(); ++v)
-        for (const auto& p : spec.variables[v].paths) ApplyOverride(&tree, p, Num(x[v]));
-      Study st = ParseStudy(tree, study_file);
-      st.optimize.enabled = false;
-      const RunResults res = RunAnalyses(st);
-      memo_m = Metrics(st, res);
-      nlohmann::json mj = nlohmann::json::object();
-      for (const auto& [k, v] : memo_m)
-        mj[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-      row.metrics = mj.dump();
-      row.details = Details(res, false).dump();
-      row.status = "ok";
-      memo_ok = true;
-      ++sum.ok;
-    } catch (const std::exception& e) {
-      row.metrics = "{}";
-      row.status = "failed";
-      row.message = e.what();
-      memo_ok = false;
-      ++sum.failed;
-    }
-    row.started = Iso(t0);
-    row.finished = Iso(std::chrono::system_clock::now());
-    row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    memo_m = Evaluate(root, study_file, spec.variables, x, false, &row);
+    memo_ok = row.status == "ok";
+    ++(memo_ok ? sum.ok : sum.failed);
     store.Insert(run_id, row);
   };
   OptimizationProblem prob;

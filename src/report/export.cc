@@ -1,13 +1,13 @@
 #include "ambsynth/report/export.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "ambsynth/core/units.h"
+#include "ambsynth/report/run_output.h"
 #include "ambsynth/rotor/matrix_import.h"
 #include "ambsynth/study/runner.h"
 
@@ -43,14 +43,9 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
   Eigen::MatrixXd Br, Cr, Dr, T;
   const Eigen::MatrixXd Ar = solver.ReducedMatrix(speed, 0, &Br, &Cr, &Dr, &T);
 
-  const fs::path target(dir);
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  const fs::path stage = parent / fmt::format(".{}.partial-{}", target.filename().string(),
-                                              static_cast<long>(getpid()));
-  fs::remove_all(stage);
-  fs::create_directories(stage / "analysis");
-  try {
+  WriteStaged(dir, [&](const std::string& stage_dir) {
+    const fs::path stage(stage_dir);
+    fs::create_directories(stage / "analysis");
     WriteMatrixMarket((stage / "A.mtx").string(), ss.A);
     WriteMatrixMarket((stage / "B.mtx").string(), ss.B);
     WriteMatrixMarket((stage / "C.mtx").string(), ss.C);
@@ -88,13 +83,7 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
     ja["inputs"] = Signals(d.inputs);
     ja["outputs"] = Signals(d.outputs);
     std::ofstream((stage / "analysis" / "index.json").string()) << ja.dump(1) << '\n';
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(stage, target);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(stage, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace ambsynth

@@ -37,8 +37,8 @@ std::string MakeRunId(const std::string& config_hash) {
   return fmt::format("{}-{}", buf, config_hash.substr(0, 8));
 }
 
-void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& res,
-                       const RunOutputInfo& info) {
+void WriteStaged(const std::string& dir,
+                 const std::function<void(const std::string& stage)>& write) {
   const fs::path target = fs::path(dir);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent);
@@ -47,6 +47,20 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
   fs::remove_all(stage);
   fs::create_directories(stage);
   try {
+    write(stage.string());
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(stage, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    throw;
+  }
+}
+
+void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& res,
+                       const RunOutputInfo& info) {
+  WriteStaged(dir, [&](const std::string& stage_dir) {
+    const fs::path stage(stage_dir);
     const RotorModel& model = *res.model;
     if (!res.modal.empty()) {
       WriteModesCsv((stage / "modes.csv").string(), res.modal);
@@ -194,14 +208,7 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     j["warnings"] = res.warnings;
     j["elapsed_s"] = res.seconds;
     std::ofstream((stage / "summary.json").string()) << j.dump(2) << '\n';
-
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(stage, target);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(stage, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace ambsynth

@@ -42,21 +42,6 @@ double TemperatureValue(const ConfigNode& n, const std::string& key) {
 
 // Maps a magnetics-layer check ("field: why") to an InputError at that key in
 // the first of `maps` that has it (or at the first map itself).
-[[noreturn]] void Rethrow(const std::invalid_argument& e,
-                          const std::vector<const ConfigNode*>& maps, const std::string& what) {
-  const std::string msg = e.what();
-  const size_t colon = msg.find(": ");
-  const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
-  const std::string why = colon == std::string::npos ? msg : msg.substr(colon + 2);
-  for (const ConfigNode* m : maps) {
-    if (!m) continue;
-    if (const ConfigNode* v = m->Find(field))
-      throw InputError(v->mark(), fmt::format("{}: {} {}", what, field, why), field, v->Describe());
-  }
-  const ConfigNode* first = maps.empty() ? nullptr : maps.front();
-  throw InputError(first ? first->mark() : SourceMark{}, fmt::format("{}: {} {}", what, field, why),
-                   field);
-}
 
 const Dimension& PerMeter2Current() {
   static const Dimension d = dim::Current() / dim::Area();
@@ -125,7 +110,7 @@ ActuatorSpec ParseActuator(const ConfigNode& node) {
   try {
     Actuator check(a);
   } catch (const std::invalid_argument& e) {
-    Rethrow(e, {&node, &wn}, "actuator");
+    ThrowAtField(e, node, "actuator");
   }
   return a;
 }
@@ -144,7 +129,7 @@ AmplifierSpec ParseAmplifier(const ConfigNode& node, const Actuator& coil) {
   try {
     Amplifier check(a, coil.Resistance(), coil.Inductance());
   } catch (const std::invalid_argument& e) {
-    Rethrow(e, {&node}, "amplifier");
+    ThrowAtField(e, node, "amplifier");
   }
   return a;
 }

@@ -169,4 +169,29 @@ void MapReader::Finish() const {
   }
 }
 
+namespace {
+const ConfigNode* FindField(const ConfigNode& n, const std::string& field) {
+  if (n.IsMap()) {
+    if (const ConfigNode* v = n.Find(field)) return v;
+    for (const auto& [k, v] : n.entries())
+      if (const ConfigNode* f = FindField(v, field)) return f;
+  } else if (n.IsSeq()) {
+    for (const auto& v : n.items())
+      if (const ConfigNode* f = FindField(v, field)) return f;
+  }
+  return nullptr;
+}
+}  // namespace
+
+void ThrowAtField(const std::invalid_argument& e, const ConfigNode& node, const std::string& what) {
+  const std::string msg = e.what();
+  const size_t colon = msg.find(": ");
+  const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
+  const std::string why = colon == std::string::npos ? msg : msg.substr(colon + 2);
+  const std::string text = fmt::format("{}: {} {}", what, field, why);
+  if (const ConfigNode* v = field.empty() ? nullptr : FindField(node, field))
+    throw InputError(v->mark(), text, field, v->Describe());
+  throw InputError(node.mark(), text, field);
+}
+
 }  // namespace ambsynth

@@ -17,29 +17,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
 
-[[noreturn]] void Rethrow(const std::invalid_argument& e, const ConfigNode& chain) {
-  const std::string msg = e.what();
-  const size_t colon = msg.find(": ");
-  const std::string field = colon == std::string::npos ? "" : msg.substr(0, colon);
-  const std::string why = colon == std::string::npos ? msg : msg.substr(colon + 2);
-  // Search the chain mapping and its blocks for the field.
-  std::function<const ConfigNode*(const ConfigNode&)> find =
-      [&](const ConfigNode& n) -> const ConfigNode* {
-    if (n.IsMap()) {
-      if (const ConfigNode* v = n.Find(field)) return v;
-      for (const auto& [k, v] : n.entries())
-        if (const ConfigNode* f = find(v)) return f;
-    } else if (n.IsSeq()) {
-      for (const auto& v : n.items())
-        if (const ConfigNode* f = find(v)) return f;
-    }
-    return nullptr;
-  };
-  if (const ConfigNode* v = find(chain))
-    throw InputError(v->mark(), fmt::format("controller: {} {}", field, why), field, v->Describe());
-  throw InputError(chain.mark(), fmt::format("controller: {} {}", field, why), field);
-}
-
 ControllerSpec ParseChain(MapReader& r) {
   ControllerSpec c;
   c.kp = r.Quantity("kp", dim::None(), 0.0);
@@ -173,7 +150,7 @@ std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
     try {
       CheckController(c);
     } catch (const std::invalid_argument& e) {
-      Rethrow(e, item);
+      ThrowAtField(e, item, "controller");
     }
     for (int b : which)
       for (const auto& [a, mark] : axes) {

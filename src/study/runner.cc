@@ -193,14 +193,12 @@ RunResults RunAnalyses(const Study& study) {
     }
     if (study.sensitivity.enabled) {
       out.sensitivity_speed = study.sensitivity.speed;
-      out.sensitivity =
-          Sensitivity(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
+      SensitivityAndCompliance(setup.def, study.sensitivity.speed, study.sensitivity.frequencies,
+                               &out.sensitivity, &out.compliance);
       out.sensitivity_peaks = SensitivityPeaks(out.sensitivity);
       out.controller_bode =
           ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.loop_gain = LoopGain(out.sensitivity);
-      out.compliance =
-          DynamicCompliance(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.analyses.push_back("sensitivity");
     }
     if (study.harmonic_response.enabled) {

@@ -9,6 +9,27 @@
 
 namespace ambsynth {
 
+namespace {
+
+// The part of a sweep or optimize variable both share: name (unique), the
+// item's mark, and its path(s).
+SweepVariable ParseVariableHead(const ConfigNode& item, MapReader* v,
+                                std::set<std::string>* names) {
+  SweepVariable var;
+  var.mark = item.mark();
+  var.name = v->String("name");
+  if (!names->insert(var.name).second) v->Fail("name", "duplicate variable name");
+  if (v->Has("path") == v->Has("paths")) v->Fail("path", "give 'path' or 'paths'");
+  if (const ConfigNode* p = v->Node("path")) var.paths.push_back(ScalarString(*p, "path"));
+  if (const ConfigNode* p = v->Node("paths"))
+    for (const auto& x : RequireSeq(*p, "paths").items())
+      var.paths.push_back(ScalarString(x, "paths"));
+  if (var.paths.empty()) v->Fail("paths", "list at least one path");
+  return var;
+}
+
+}  // namespace
+
 SweepSpec ParseSweep(const ConfigNode& node) {
   SweepSpec s;
   s.enabled = true;
@@ -19,16 +40,7 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   std::set<std::string> names;
   for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
     MapReader v(item, "sweep variable");
-    SweepVariable var;
-    var.mark = item.mark();
-    var.name = v.String("name");
-    if (!names.insert(var.name).second) v.Fail("name", "duplicate variable name");
-    if (v.Has("path") == v.Has("paths")) v.Fail("path", "give 'path' or 'paths'");
-    if (const ConfigNode* p = v.Node("path")) var.paths.push_back(ScalarString(*p, "path"));
-    if (const ConfigNode* p = v.Node("paths"))
-      for (const auto& x : RequireSeq(*p, "paths").items())
-        var.paths.push_back(ScalarString(x, "paths"));
-    if (var.paths.empty()) v.Fail("paths", "list at least one path");
+    SweepVariable var = ParseVariableHead(item, &v, &names);
     var.integer = v.Bool("integer", false);
     const std::string scale = v.Choice("scale", {"linear", "log"}, "linear");
     var.log_scale = scale == "log";
@@ -91,15 +103,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   std::set<std::string> names;
   for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
     MapReader v(item, "optimize variable");
-    SweepVariable var;
-    var.mark = item.mark();
-    var.name = v.String("name");
-    if (!names.insert(var.name).second) v.Fail("name", "duplicate variable name");
-    if (v.Has("path") == v.Has("paths")) v.Fail("path", "give 'path' or 'paths'");
-    if (const ConfigNode* p = v.Node("path")) var.paths.push_back(ScalarString(*p, "path"));
-    if (const ConfigNode* p = v.Node("paths"))
-      for (const auto& x : RequireSeq(*p, "paths").items())
-        var.paths.push_back(ScalarString(x, "paths"));
+    SweepVariable var = ParseVariableHead(item, &v, &names);
     const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
     if (!(to > from)) v.Fail("to", "must be above 'from'");
     const double start = v.Quantity("start", dim::None(), 0.5 * (from + to));

@@ -1,8 +1,8 @@
 // Benchmark: the 200-evaluation grid sweep of tests/engine/data/sweep_small.yaml
 // with --jobs 2 against --jobs 1 in the same run (the counter `ratio_jobs2_to_jobs1`;
 // below 1 when the two threads help; measured on 2 cores: about 0.58, since
-// sweeps run BLAS single-threaded; 2.1 before, from oversubscription). The evaluator cache (controller-only
-// changes reusing the structure) is not built yet, so there is no cache ratio.
+// sweeps run BLAS single-threaded; 2.1 before, from oversubscription). The evaluator cache
+// (controller-only changes reusing the structure) is not built yet, so there is no cache ratio.
 //
 //   build/tests/bench_sweep --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>

@@ -21,6 +21,7 @@ namespace ambsynth {
 namespace {
 
 namespace fs = std::filesystem;
+using ::ambsynth::testing::ReadText;
 using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
@@ -60,13 +61,6 @@ std::vector<BearingCase> Cases() {
       {"SensorGainNegative", 19, "gain: 7874 V/m", "gain: -7874 V/m", "must be positive", "gain",
        "-7874 V/m"},
   };
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string Mutate(const BearingCase& c) {

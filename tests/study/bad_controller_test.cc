@@ -18,6 +18,7 @@ namespace ambsynth {
 namespace {
 
 namespace fs = std::filesystem;
+using ::ambsynth::testing::ReadText;
 using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
@@ -71,13 +72,6 @@ std::vector<Case> Cases() {
       {"RunoutOnMissingBearing", 34, "bearings: [left]", "bearings: [lft]", "did you mean 'left'",
        "bearings", "lft"},
   };
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string Mutate(const Case& c) {

@@ -25,6 +25,7 @@ namespace ambsynth {
 namespace {
 
 namespace fs = std::filesystem;
+using ::ambsynth::testing::ReadText;
 using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
@@ -215,13 +216,6 @@ const std::vector<BadCase>& Cases() {
           .Error(0, "must be positive", "length", "-2 mm"),
   };
   return cases;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::string Quote(const std::string& s) {

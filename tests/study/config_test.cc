@@ -27,6 +27,7 @@ namespace ambsynth {
 namespace {
 
 namespace fs = std::filesystem;
+using ::ambsynth::testing::ReadText;
 using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
@@ -68,13 +69,6 @@ InputError ExpectInputError(F f) {
   }
   ADD_FAILURE() << "no InputError thrown";
   return InputError(SourceMark{}, "none");
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // ---- Includes --------------------------------------------------------------

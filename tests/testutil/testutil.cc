@@ -57,4 +57,11 @@ CliResult RunCli(const std::string& args) {
   return ::testing::AssertionFailure() << "max difference " << diff << " > " << tol * scale;
 }
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 }  // namespace ambsynth::testing

@@ -11,6 +11,9 @@ namespace ambsynth::testing {
 /// Path under the source tree.
 std::string SourcePath(const std::string& rel);
 
+/// The whole text of a file ("" if it cannot be read).
+std::string ReadText(const std::string& path);
+
 /// A fresh temporary directory, removed with the object.
 class TempDir {
  public:

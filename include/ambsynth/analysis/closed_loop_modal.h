@@ -99,7 +99,10 @@ class ClosedLoopModalSolver {
 
  private:
   struct Eig;
-  Eig SolveLevel(double omega, int m, bool vectors) const;
+  Eig SolveLevel(const ClosedLoopBlocks& blocks, int m, bool vectors) const;
+  Eigen::MatrixXd Reduce(const ClosedLoopBlocks& blocks, int m, Eigen::MatrixXd* B = nullptr,
+                         Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
+                         Eigen::MatrixXd* T = nullptr) const;
 
   const RotorModel& model_;
   ClosedLoopDefinition def_;

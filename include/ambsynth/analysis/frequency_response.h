@@ -55,6 +55,12 @@ std::vector<AxisResponse> PairResponses(const ClosedLoopDefinition& def, double 
                                         const std::vector<double>& w,
                                         const std::vector<SignalPair>& pairs);
 
+/// Sensitivity and dynamic compliance together, from one sparse factorisation
+/// per frequency (what the `sensitivity` analysis uses).
+void SensitivityAndCompliance(const ClosedLoopDefinition& def, double omega,
+                              const std::vector<double>& w, std::vector<AxisResponse>* sensitivity,
+                              std::vector<AxisResponse>* compliance);
+
 /// Peak of each response (largest magnitude on the grid).
 std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s);
 

@@ -3,6 +3,7 @@
 // failed or killed run never leaves a half-written result directory.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,13 @@ std::string MakeRunId(const std::string& config_hash);
 
 /// FNV-1a 64-bit hash of a text, as 16 hex digits.
 std::string HashText(const std::string& text);
+
+/// Runs `write` on a fresh staging directory next to `dir` and renames it to
+/// `dir` (replacing it) when `write` returns; on an exception the staging
+/// directory is removed and the exception propagates. Used by every writer of
+/// a complete result directory (runs, exports).
+void WriteStaged(const std::string& dir,
+                 const std::function<void(const std::string& stage)>& write);
 
 /// Writes all tables and summary.json to `dir` (replacing an existing run there).
 void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& results,

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,13 @@ class MapReader {
 double ScalarQuantity(const ConfigNode& n, const std::string& key, const Dimension& d);
 int ScalarInt(const ConfigNode& n, const std::string& key);
 std::string ScalarString(const ConfigNode& n, const std::string& key);
+
+/// Turns a model-layer check std::invalid_argument("field: why") into an
+/// InputError at the value of `field` in `node` (searched first among its own
+/// keys, then depth-first in nested mappings and lists), or at `node` when no
+/// such key exists. `what` prefixes the message ("actuator", "controller").
+[[noreturn]] void ThrowAtField(const std::invalid_argument& e, const ConfigNode& node,
+                               const std::string& what);
 
 /// Requires a sequence (error otherwise).
 const ConfigNode& RequireSeq(const ConfigNode& n, const std::string& key);
