@@ -39,30 +39,59 @@ struct ClosedLoopModalSolver::Eig {
   std::vector<SignalInfo> w_states;
 };
 
+ClosedLoopBasis ComputeClosedLoopBasis(const RotorModel& model, const SparseMatrixD& basis_K,
+                                       const ClosedLoopModalOptions& options, double band_hz) {
+  ClosedLoopBasis b;
+  b.band_hz = band_hz;
+  ModalOptions mo;
+  mo.max_frequency_hz = band_hz;
+  mo.modes = options.modes;
+  mo.check_modes = options.check_modes;
+  mo.shift = options.shift;
+  mo.refine = false;
+  ModalSolver basis(model, mo, basis_K, model.C());
+  if (!basis.ok()) {
+    b.ok = false;
+    b.message = basis.message();
+    return b;
+  }
+  b.n = basis.retained_modes();
+  b.n_check = basis.check_modes();
+  b.mac_length = basis.mac_length();
+  b.phi = basis.basis().leftCols(b.n);
+  const double floor = mo.shift > 0 ? mo.shift : std::pow(kTwoPi * 10.0, 2);
+  b.scale.resize(b.n);
+  for (int k = 0; k < b.n; ++k) b.scale(k) = std::sqrt(std::max(basis.basis_omega2()(k), floor));
+  return b;
+}
+
 ClosedLoopModalSolver::ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
                                              const SparseMatrixD& basis_K,
                                              const ClosedLoopModalOptions& options)
     : model_(model), def_(std::move(def)), options_(options) {
-  band_hz_ = options_.band_hz > 0 ? options_.band_hz : DefaultStabilityBandHz(def_.controllers);
-  ModalOptions mo;
-  mo.max_frequency_hz = band_hz_;
-  mo.modes = options_.modes;
-  mo.check_modes = options_.check_modes;
-  mo.shift = options_.shift;
-  mo.refine = false;
-  ModalSolver basis(model_, mo, basis_K, model_.C());
-  if (!basis.ok()) {
-    ok_ = false;
-    message_ = basis.message();
-    return;
-  }
-  n_ = basis.retained_modes();
-  n_check_ = basis.check_modes();
-  mac_length_ = basis.mac_length();
-  phi_ = basis.basis().leftCols(n_);
-  const double floor = mo.shift > 0 ? mo.shift : std::pow(kTwoPi * 10.0, 2);
-  scale_.resize(n_);
-  for (int k = 0; k < n_; ++k) scale_(k) = std::sqrt(std::max(basis.basis_omega2()(k), floor));
+  const double band =
+      options_.band_hz > 0 ? options_.band_hz : DefaultStabilityBandHz(def_.controllers);
+  Adopt(std::make_shared<const ClosedLoopBasis>(
+      ComputeClosedLoopBasis(model_, basis_K, options_, band)));
+}
+
+ClosedLoopModalSolver::ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
+                                             std::shared_ptr<const ClosedLoopBasis> basis,
+                                             const ClosedLoopModalOptions& options)
+    : model_(model), def_(std::move(def)), options_(options) {
+  Adopt(std::move(basis));
+}
+
+void ClosedLoopModalSolver::Adopt(std::shared_ptr<const ClosedLoopBasis> basis) {
+  basis_ = std::move(basis);
+  band_hz_ = basis_->band_hz;
+  ok_ = basis_->ok;
+  message_ = basis_->message;
+  n_ = basis_->n;
+  n_check_ = basis_->n_check;
+  mac_length_ = basis_->mac_length;
+  phi_ = &basis_->phi;
+  scale_ = &basis_->scale;
 }
 
 ClosedLoopModalSolver::~ClosedLoopModalSolver() = default;
@@ -77,8 +106,8 @@ Eigen::MatrixXd ClosedLoopModalSolver::Reduce(const ClosedLoopBlocks& b, int m,
                                               Eigen::MatrixXd* Bout, Eigen::MatrixXd* Cout,
                                               Eigen::MatrixXd* Dout, Eigen::MatrixXd* Tout) const {
   if (m <= 0 || m > n_) m = n_;
-  const Eigen::MatrixXd P = phi_.leftCols(m);
-  const Eigen::VectorXd S = scale_.head(m);
+  const Eigen::MatrixXd P = phi_->leftCols(m);
+  const Eigen::VectorXd S = scale_->head(m);
   const Eigen::VectorXd Sinv = S.cwiseInverse();
   const Eigen::MatrixXd Mr = P.transpose() * (b.M * P);
   const Eigen::MatrixXd Kr = P.transpose() * (b.Kp * P);
@@ -227,8 +256,8 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
                  })->first;
     }
     // Structural shape on the full DOFs.
-    Eigen::VectorXcd eta = rv.head(m).cwiseQuotient(scale_.head(m).cast<cd>());
-    Eigen::VectorXcd q = phi_.leftCols(m).cast<cd>() * eta;
+    Eigen::VectorXcd eta = rv.head(m).cwiseQuotient(scale_->head(m).cast<cd>());
+    Eigen::VectorXcd q = phi_->leftCols(m).cast<cd>() * eta;
     Eigen::VectorXcd full = model_.Expand(q);
     double big = 0.0;
     int at = 0;

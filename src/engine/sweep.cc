@@ -293,7 +293,7 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
 std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string& study_file,
                                        const std::vector<SweepVariable>& vars,
                                        const std::vector<double>& x, bool eigenvalues,
-                                       Store::Row* row) {
+                                       AnalysisCache* cache, Store::Row* row) {
   const auto t0 = std::chrono::system_clock::now();
   const auto s0 = std::chrono::steady_clock::now();
   nlohmann::json params = nlohmann::json::object();
@@ -307,7 +307,7 @@ std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string
     Study st = ParseStudy(tree, study_file);
     st.sweep.enabled = false;
     st.optimize.enabled = false;
-    const RunResults res = RunAnalyses(st);
+    const RunResults res = RunAnalyses(st, cache);
     metrics = Metrics(st, res);
     nlohmann::json mj = nlohmann::json::object();
     for (const auto& [name, value] : metrics)
@@ -508,6 +508,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
     spdlog::info("sweep '{}': {} evaluations ({} already in the store), {} job(s)", base.name,
                  sum.total, sum.skipped, opt.jobs);
 
+  const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
   std::atomic<size_t> next{0};
   std::atomic<int> ok{0}, failed{0}, finished{0};
   std::mutex log_mu;
@@ -520,7 +521,8 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
       Store::Row row;
       row.eval_id = id;
       row.worker = wid;
-      Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1, &row);
+      Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1,
+               cache.get(), &row);
       ++(row.status == "ok" ? ok : failed);
       try {
         store.Insert(run_id, row);
@@ -591,6 +593,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   const std::string run_id = OpenRun(&store, dir, base.name, study_file);
   std::map<int, Store::Row> stored;
   for (auto& r : store.Rows(run_id)) stored[r.eval_id] = r;
+  const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
   SweepSummary sum;
   int next_id = 0;
   std::vector<double> memo_x;
@@ -616,7 +619,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     Store::Row row;
     row.eval_id = id;
     row.worker = 0;
-    memo_m = Evaluate(root, study_file, spec.variables, x, false, &row);
+    memo_m = Evaluate(root, study_file, spec.variables, x, false, cache.get(), &row);
     memo_ok = row.status == "ok";
     ++(memo_ok ? sum.ok : sum.failed);
     store.Insert(run_id, row);

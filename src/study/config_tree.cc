@@ -90,6 +90,38 @@ std::string ConfigNode::Describe() const {
 }
 
 namespace {
+void AppendCanonical(const ConfigNode& n, std::string* out) {
+  switch (n.kind()) {
+    case ConfigNode::Kind::kNull:
+      *out += '~';
+      return;
+    case ConfigNode::Kind::kScalar:
+      *out += 's' + std::to_string(n.scalar().size()) + ':' + n.scalar();
+      return;
+    case ConfigNode::Kind::kMap:
+      *out += '{';
+      for (const auto& [k, v] : n.entries()) {
+        *out += std::to_string(k.size()) + ':' + k;
+        AppendCanonical(v, out);
+      }
+      *out += '}';
+      return;
+    case ConfigNode::Kind::kSeq:
+      *out += '[';
+      for (const auto& v : n.items()) AppendCanonical(v, out);
+      *out += ']';
+      return;
+  }
+}
+}  // namespace
+
+std::string CanonicalText(const ConfigNode& node) {
+  std::string out;
+  AppendCanonical(node, &out);
+  return out;
+}
+
+namespace {
 
 SourceMark MarkOf(const YAML::Mark& m, const std::string& file) {
   return SourceMark{file, m.line + 1, m.column + 1};

@@ -18,8 +18,62 @@ ModalOptions MakeModalOptions(const Study& study, double max_frequency_hz) {
   return o;
 }
 
-ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
-  ClosedLoopSetup s;
+AnalysisCache::Stats AnalysisCache::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+template <class T>
+std::shared_ptr<const T> AnalysisCache::Get(Lru<T>* lru, const std::string& key,
+                                            const std::function<T()>& make, int* hits,
+                                            int* misses) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& e = lru->entries;
+    for (size_t i = 0; i < e.size(); ++i)
+      if (e[i].first == key) {
+        auto hit = e[i];
+        e.erase(e.begin() + static_cast<std::ptrdiff_t>(i));
+        e.push_back(hit);
+        ++*hits;
+        return hit.second;
+      }
+    ++*misses;
+  }
+  // Built outside the lock (two threads may build the same entry once each;
+  // both results are equal, the second insert replaces the first).
+  auto value = std::make_shared<const T>(make());
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& e = lru->entries;
+  for (size_t i = 0; i < e.size(); ++i)
+    if (e[i].first == key) {
+      e.erase(e.begin() + static_cast<std::ptrdiff_t>(i));
+      break;
+    }
+  e.emplace_back(key, value);
+  while (e.size() > capacity_) e.erase(e.begin());
+  return value;
+}
+
+std::shared_ptr<const RotorModel> AnalysisCache::GetModel(const std::string& key,
+                                                          const std::function<RotorModel()>& make) {
+  return Get(&models_, key, make, &stats_.model_hits, &stats_.model_misses);
+}
+
+std::shared_ptr<const AnalysisCache::Structure> AnalysisCache::GetStructure(
+    const std::string& key, const std::function<Structure()>& make) {
+  return Get(&structures_, key, make, &stats_.structure_hits, &stats_.structure_misses);
+}
+
+std::shared_ptr<const ClosedLoopBasis> AnalysisCache::GetBasis(
+    const std::string& key, const std::function<ClosedLoopBasis()>& make) {
+  return Get(&bases_, key, make, &stats_.basis_hits, &stats_.basis_misses);
+}
+
+namespace {
+
+AnalysisCache::Structure MakeStructure(const Study& study) {
+  AnalysisCache::Structure st;
   RotorModelSpec spec = study.model;
   std::vector<SpringSpec> kept;
   for (const auto& sp : spec.springs) {
@@ -28,16 +82,38 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
     if (!is_bearing) kept.push_back(sp);
   }
   spec.springs = kept;
-  s.model = std::make_unique<RotorModel>(spec);
+  auto model = std::make_shared<const RotorModel>(spec);
+  const RotorModel& m = *model;
+  st.M = m.Restrict(m.M());
+  st.K = m.Restrict(m.K());
+  st.C = m.Restrict(m.C());
+  st.G = m.Restrict(m.G());
+  st.free_index.assign(m.dof(), -1);
+  for (size_t i = 0; i < m.free_dofs().size(); ++i)
+    st.free_index[m.free_dofs()[i]] = static_cast<int>(i);
+  st.model = std::move(model);
+  return st;
+}
+
+}  // namespace
+
+ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
+  ClosedLoopSetup s;
+  // The bearings' names decide which springs are removed: part of the key.
+  std::string structure_key = study.structure_key;
+  for (const auto& b : study.bearings) structure_key += "|bearing:" + b.name;
+  structure_key += fmt::format("|short:{:.17g}", study.model.short_element_ratio);
+  std::shared_ptr<const AnalysisCache::Structure> structure =
+      cache ? cache->GetStructure(structure_key, [&] { return MakeStructure(study); })
+            : std::make_shared<const AnalysisCache::Structure>(MakeStructure(study));
+  s.model = structure->model;
   const RotorModel& m = *s.model;
   ClosedLoopDefinition& d = s.def;
-  d.M = m.Restrict(m.M());
-  d.K = m.Restrict(m.K());
-  d.C = m.Restrict(m.C());
-  d.G = m.Restrict(m.G());
-  d.free_index.assign(m.dof(), -1);
-  for (size_t i = 0; i < m.free_dofs().size(); ++i)
-    d.free_index[m.free_dofs()[i]] = static_cast<int>(i);
+  d.M = structure->M;
+  d.K = structure->K;
+  d.C = structure->C;
+  d.G = structure->G;
+  d.free_index = structure->free_index;
   d.bearings = study.bearings;
   d.controllers = study.controllers;
   d.nodes = m.nodes();
@@ -47,6 +123,7 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
     if (std::find(d.force_nodes.begin(), d.force_nodes.end(), im.node) == d.force_nodes.end())
       d.force_nodes.push_back(im.node);
   std::vector<SpringSpec> nominal;
+  s.basis_key = structure_key;
   for (size_t b = 0; b < study.bearings.size(); ++b) {
     const BearingSpec& bs = study.bearings[b];
     const Actuator act(bs.actuator);
@@ -60,6 +137,8 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study) {
           act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
       sp.k(a, a) = k > 0 ? k : act.Ks();
     }
+    s.basis_key += fmt::format("|{}:{}:{}:{:.17g}:{:.17g}", bs.name, bs.rotor_node, bs.stator_node,
+                               sp.k(0, 0), sp.k(1, 1));
     nominal.push_back(sp);
   }
   s.basis_K = m.K() + m.SpringStiffness(nominal);
@@ -85,10 +164,22 @@ void Accumulate(const ModalResult& r, RunResults* out) {
 }
 }  // namespace
 
-RunResults RunAnalyses(const Study& study) {
+RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResults out;
-  out.model = std::make_unique<RotorModel>(study.model);
+  if (cache) {
+    std::string key =
+        fmt::format("{}|short:{:.17g}", study.structure_key, study.model.short_element_ratio);
+    for (const auto& sp : study.model.springs)
+      key += fmt::format(
+          "|{}:{}:{}:{:.17g},{:.17g},{:.17g},{:.17g}:{:.17g},{:.17g},{:.17g},{:.17g}:{:.17g},{:."
+          "17g}",
+          sp.name, sp.node_i, sp.node_j, sp.k(0, 0), sp.k(0, 1), sp.k(1, 0), sp.k(1, 1), sp.c(0, 0),
+          sp.c(0, 1), sp.c(1, 0), sp.c(1, 1), sp.k_tilt, sp.c_tilt);
+    out.model = cache->GetModel(key, [&] { return RotorModel(study.model); });
+  } else {
+    out.model = std::make_shared<const RotorModel>(study.model);
+  }
   const RotorModel& model = *out.model;
   out.warnings = model.warnings();
   for (const auto& b : study.bearings)
@@ -139,10 +230,20 @@ RunResults RunAnalyses(const Study& study) {
   }
   if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled ||
       study.harmonic_response.enabled) {
-    ClosedLoopSetup setup = MakeClosedLoopSetup(study);
+    ClosedLoopSetup setup = MakeClosedLoopSetup(study, cache);
     if (study.closed_loop.enabled) {
-      ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
-                                   MakeClosedLoopOptions(study));
+      const ClosedLoopModalOptions options = MakeClosedLoopOptions(study);
+      const double band =
+          options.band_hz > 0 ? options.band_hz : DefaultStabilityBandHz(setup.def.controllers);
+      const auto make = [&] {
+        return ComputeClosedLoopBasis(*setup.model, setup.basis_K, options, band);
+      };
+      const std::string key = fmt::format("{}|modes:{}:{}:{:.17g}|band:{:.17g}", setup.basis_key,
+                                          options.modes, options.check_modes, options.shift, band);
+      ClosedLoopModalSolver solver(
+          *setup.model, setup.def,
+          cache ? cache->GetBasis(key, make) : std::make_shared<const ClosedLoopBasis>(make()),
+          options);
       if (!solver.ok()) throw std::runtime_error("closed-loop basis failed: " + solver.message());
       std::vector<ModalResult> points;
       out.closed_loop_speeds = study.closed_loop.speeds;

@@ -398,6 +398,11 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     s.Finish();
   }
   st.model = ParseRotorModel(r.RequiredNode("model"), &st.bearings);
+  {
+    ConfigNode structure = r.RequiredNode("model");
+    if (structure.IsMap()) structure.Erase("bearings");
+    st.structure_key = CanonicalText(structure);
+  }
   if (const ConfigNode* n = r.Node("numerics")) {
     MapReader nr(*n, "numerics");
     st.numerics.modes = nr.Int("modes", 0);

@@ -1,8 +1,15 @@
-// Benchmark: the 200-evaluation grid sweep of tests/engine/data/sweep_small.yaml
-// with --jobs 2 against --jobs 1 in the same run (the counter `ratio_jobs2_to_jobs1`;
-// below 1 when the two threads help; measured on 2 cores: about 0.58, since
-// sweeps run BLAS single-threaded; 2.1 before, from oversubscription). The evaluator cache
-// (controller-only changes reusing the structure) is not built yet, so there is no cache ratio.
+// Benchmarks of the sweep engine, each a ratio of two runs in the same process:
+//  - the 200-evaluation grid sweep of tests/engine/data/sweep_small.yaml with
+//    --jobs 2 against --jobs 1 (`ratio_jobs2_to_jobs1`; below 1 when the two
+//    threads help; measured on 2 cores: about 0.58, since sweeps run BLAS
+//    single-threaded; 2.1 before, from oversubscription);
+//  - the evaluator cache (study/runner.h AnalysisCache) on the flywheel's
+//    closed loop, tests/engine/data/cache_flywheel.yaml: 8 controller-only
+//    candidates (Kd x Kint; structure and modal basis reused) and 8 Kp
+//    candidates (structure reused, basis rebuilt), each with the cache against
+//    without (`ratio_cached_to_rebuilt`). The cache saves the model assembly and
+//    the basis; the per-speed eigen-analysis, which depends on the controller,
+//    dominates an evaluation, so the ratio falls with fewer speeds per candidate.
 //
 //   build/tests/bench_sweep --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -11,6 +18,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "ambsynth/engine/sweep.h"
 #include "ambsynth/study/config_tree.h"
@@ -26,14 +34,16 @@ double SecondsOf(const std::function<void()>& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double RunOnce(int jobs) {
-  const std::string study =
-      std::string(AMBSYNTH_SOURCE_DIR) + "/tests/engine/data/sweep_small.yaml";
+double RunOnce(int jobs, const std::string& file = "tests/engine/data/sweep_small.yaml",
+               bool cache = true, const std::vector<std::string>& sets = {}) {
+  const std::string study = std::string(AMBSYNTH_SOURCE_DIR) + "/" + file;
   const fs::path dir = fs::temp_directory_path() / ("ambsynth-bench-sweep-" + std::to_string(jobs));
   fs::remove_all(dir);
-  const ConfigNode root = LoadConfigFile(study);
+  ConfigNode root = LoadConfigFile(study);
+  for (const auto& s : sets) ApplyOverride(&root, s);
   SweepOptions o;
   o.jobs = jobs;
+  o.cache = cache;
   const double s = SecondsOf([&] { RunSweep(root, study, dir.string(), o); });
   fs::remove_all(dir);
   return s;
@@ -51,6 +61,28 @@ void BM_Sweep200_Jobs2_vs_Jobs1(benchmark::State& state) {
   state.counters["ratio_jobs2_to_jobs1"] = two / one;
 }
 BENCHMARK(BM_Sweep200_Jobs2_vs_Jobs1)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void CacheRatio(benchmark::State& state, const std::vector<std::string>& sets) {
+  const std::string file = "tests/engine/data/cache_flywheel.yaml";
+  double cached = 0, rebuilt = 0;
+  for (auto _ : state) {
+    cached += RunOnce(1, file, true, sets);
+    rebuilt += RunOnce(1, file, false, sets);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["cached_s"] = cached / n;
+  state.counters["rebuilt_s"] = rebuilt / n;
+  state.counters["ratio_cached_to_rebuilt"] = cached / rebuilt;
+}
+
+void BM_Cache_ControllerOnly8(benchmark::State& state) { CacheRatio(state, {}); }
+BENCHMARK(BM_Cache_ControllerOnly8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_Cache_Kp8(benchmark::State& state) {
+  CacheRatio(state, {"sweep.variables.0.path=controllers.0.kp", "sweep.variables.0.from=6",
+                     "sweep.variables.0.to=10"});
+}
+BENCHMARK(BM_Cache_Kp8)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

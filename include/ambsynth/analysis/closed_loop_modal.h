@@ -72,12 +72,36 @@ struct ClosedLoopModalResult {
   int reduced_states = 0;  ///< states of the analysed reduced model
 };
 
+/// The modal basis of the pseudo-modal method (see header): the first `n`
+/// real modes of (K + K_nom, M) up to the band, and the state scaling. It
+/// depends on the structure, the basis stiffness, the modal options and the
+/// band only, so candidates of a sweep that change nothing of these share one
+/// (study/runner.h AnalysisCache).
+struct ClosedLoopBasis {
+  Eigen::MatrixXd phi;    ///< free-DOF basis vectors, n columns
+  Eigen::VectorXd scale;  ///< S_k = sqrt(max(omega_k^2, floor))
+  int n = 0, n_check = 0;
+  double band_hz = 0.0;
+  double mac_length = 1.0;
+  bool ok = true;
+  std::string message;
+};
+
+/// Computes the basis for a band (options.band_hz ignored; pass the solver's).
+ClosedLoopBasis ComputeClosedLoopBasis(const RotorModel& model, const SparseMatrixD& basis_K,
+                                       const ClosedLoopModalOptions& options, double band_hz);
+
 class ClosedLoopModalSolver {
  public:
   /// `basis_K` is the full-size stiffness for the basis (K + K_nom); `def` the
   /// loop definition (its M, K, C, G are the structure without bearing springs).
   ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
                         const SparseMatrixD& basis_K, const ClosedLoopModalOptions& options);
+  /// With a basis computed before (ComputeClosedLoopBasis for this model and
+  /// band); the solver keeps a reference to it.
+  ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
+                        std::shared_ptr<const ClosedLoopBasis> basis,
+                        const ClosedLoopModalOptions& options);
   ~ClosedLoopModalSolver();
 
   ClosedLoopModalResult Solve(double omega) const;
@@ -104,11 +128,14 @@ class ClosedLoopModalSolver {
                          Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                          Eigen::MatrixXd* T = nullptr) const;
 
+  void Adopt(std::shared_ptr<const ClosedLoopBasis> basis);
+
   const RotorModel& model_;
   ClosedLoopDefinition def_;
   ClosedLoopModalOptions options_;
-  Eigen::MatrixXd phi_;
-  Eigen::VectorXd scale_;  // S_k
+  std::shared_ptr<const ClosedLoopBasis> basis_;
+  const Eigen::MatrixXd* phi_ = nullptr;
+  const Eigen::VectorXd* scale_ = nullptr;  // S_k
   int n_ = 0, n_check_ = 0;
   double band_hz_ = 0.0;
   double mac_length_ = 1.0;

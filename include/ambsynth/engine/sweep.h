@@ -60,6 +60,9 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& resu
 struct SweepOptions {
   int jobs = 1;
   bool resume = false;
+  /// Reuse the structure and the closed-loop modal basis between candidates
+  /// (study/runner.h AnalysisCache; results are identical either way).
+  bool cache = true;
 };
 
 struct SweepSummary {

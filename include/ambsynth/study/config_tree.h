@@ -88,6 +88,11 @@ ConfigNode LoadConfigString(const std::string& text, const std::string& name,
 void ApplyOverride(ConfigNode* root, const std::string& assignment);
 void ApplyOverride(ConfigNode* root, const std::string& path, const std::string& value);
 
+/// The node's content as one unambiguous string (kinds, keys in order,
+/// scalars length-prefixed; no source marks): equal content, equal text. Used
+/// as a cache key (study/runner.h).
+std::string CanonicalText(const ConfigNode& node);
+
 /// Edit distance used for "did you mean" hints.
 int EditDistance(const std::string& a, const std::string& b);
 

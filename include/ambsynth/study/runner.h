@@ -1,7 +1,9 @@
 // Runs the analyses of a study on its model (no file I/O; report/ writes).
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -13,7 +15,7 @@
 namespace ambsynth {
 
 struct RunResults {
-  std::unique_ptr<RotorModel> model;
+  std::shared_ptr<const RotorModel> model;
   std::vector<ModalResult> modal;  ///< one per modal speed
   CampbellResult campbell;
   std::vector<CriticalSpeed> critical_speeds;
@@ -26,7 +28,7 @@ struct RunResults {
   double max_backward_error = 0.0;
   double seconds = 0.0;
   // Closed loop (analyses closed_loop / sensitivity).
-  std::unique_ptr<RotorModel> loop_model;  ///< the structure without bearing springs
+  std::shared_ptr<const RotorModel> loop_model;  ///< the structure without bearing springs
   std::vector<double> closed_loop_speeds;
   std::vector<StabilityMetrics> stability;
   CampbellResult closed_campbell;
@@ -48,16 +50,72 @@ struct RunResults {
 /// bearing's nominal stiffness Ki ga Gs Kp - Ks from its controller's DC P
 /// gain, or Ks when that is not positive).
 struct ClosedLoopSetup {
-  std::unique_ptr<RotorModel> model;
+  std::shared_ptr<const RotorModel> model;
   ClosedLoopDefinition def;
   SparseMatrixD basis_K;
+  std::string basis_key;  ///< what the closed-loop modal basis depends on (AnalysisCache)
 };
-ClosedLoopSetup MakeClosedLoopSetup(const Study& study);
+class AnalysisCache;
+ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache = nullptr);
 ClosedLoopModalOptions MakeClosedLoopOptions(const Study& study);
 
 /// Options of the modal solver derived from a study's numerics and a band.
 ModalOptions MakeModalOptions(const Study& study, double max_frequency_hz);
 
-RunResults RunAnalyses(const Study& study);
+/// What candidates of a sweep or optimisation share (engine/sweep.cc holds one
+/// per run): the loop structure (the model without its bearings' springs,
+/// assembled and restricted to the free DOFs), keyed by Study::structure_key,
+/// and the closed-loop modal basis, keyed by the structure, the basis
+/// stiffness (each bearing's nominal stiffness Ki ga Gs Kp - Ks, so actuator,
+/// amplifier and sensor gains and the controllers' P gains are part of it),
+/// the modal options and the band. A candidate that changes only controller
+/// parameters other than Kp and the roll-off (Kd, integrator, leads, notches,
+/// low-pass above the band's corner) reuses both; one that changes Kp or the
+/// actuator reuses the structure. The per-speed eigen-analysis and the
+/// harmonic solves depend on the controllers and are never cached. Results
+/// are bit-identical with and without the cache (tests/engine/cache_test.cc).
+/// Thread-safe; least-recently-used entries beyond `capacity` are dropped.
+class AnalysisCache {
+ public:
+  explicit AnalysisCache(size_t capacity = 4) : capacity_(capacity) {}
+  struct Stats {
+    int model_hits = 0, model_misses = 0;
+    int structure_hits = 0, structure_misses = 0, basis_hits = 0, basis_misses = 0;
+  };
+  Stats stats() const;
+
+  struct Structure {
+    std::shared_ptr<const RotorModel> model;
+    SparseMatrixD M, K, C, G;
+    std::vector<int> free_index;
+  };
+  /// The whole model (bearings as their equivalent springs), keyed by the
+  /// structure key and every spring's values.
+  std::shared_ptr<const RotorModel> GetModel(const std::string& key,
+                                             const std::function<RotorModel()>& make);
+  std::shared_ptr<const Structure> GetStructure(const std::string& key,
+                                                const std::function<Structure()>& make);
+  std::shared_ptr<const ClosedLoopBasis> GetBasis(const std::string& key,
+                                                  const std::function<ClosedLoopBasis()>& make);
+
+ private:
+  template <class T>
+  struct Lru {
+    std::vector<std::pair<std::string, std::shared_ptr<const T>>> entries;  // newest last
+  };
+  template <class T>
+  std::shared_ptr<const T> Get(Lru<T>* lru, const std::string& key, const std::function<T()>& make,
+                               int* hits, int* misses);
+
+  size_t capacity_;
+  mutable std::mutex mutex_;
+  Lru<RotorModel> models_;
+  Lru<Structure> structures_;
+  Lru<ClosedLoopBasis> bases_;
+  Stats stats_;
+};
+
+/// Runs the study's analyses; with a cache, reuses what it holds (see above).
+RunResults RunAnalyses(const Study& study, AnalysisCache* cache = nullptr);
 
 }  // namespace ambsynth

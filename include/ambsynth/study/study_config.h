@@ -118,6 +118,9 @@ struct Study {
   std::string file;  ///< path of the study file
   RotorModelSpec model;
   std::vector<BearingSpec> bearings;  ///< magnetic bearings (model.bearings)
+  /// The `model` config without its `bearings` (CanonicalText): candidates
+  /// with equal keys have the same structure (study/runner.h AnalysisCache).
+  std::string structure_key;
   NumericsSpec numerics;
   ModalAnalysisSpec modal;
   CampbellSpec campbell;

@@ -1,0 +1,83 @@
+// The evaluator cache (study/runner.h AnalysisCache): candidates that change
+// only controller parameters reuse the structure and the closed-loop basis,
+// a Kp or actuator change reuses the structure only, a shaft change nothing;
+// and the results are bit-identical to a run without the cache (the cache
+// holds the same values the run would compute, so this is exact equality).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "ambsynth/study/config_tree.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::SourcePath;
+
+Study Candidate(const std::vector<std::string>& sets) {
+  const std::string file = SourcePath("tests/study/data/bad_controller_base.yaml");
+  ConfigNode root = LoadConfigFile(file);
+  for (const auto& s : sets) ApplyOverride(&root, s);
+  return ParseStudy(root, file);
+}
+
+void ExpectSameResults(const RunResults& a, const RunResults& b) {
+  ASSERT_EQ(a.stability.size(), b.stability.size());
+  for (size_t i = 0; i < a.stability.size(); ++i) {
+    EXPECT_EQ(a.stability[i].spectral_abscissa, b.stability[i].spectral_abscissa);
+    EXPECT_EQ(a.stability[i].min_damping_ratio, b.stability[i].min_damping_ratio);
+  }
+  ASSERT_EQ(a.closed_campbell.points.size(), b.closed_campbell.points.size());
+  for (size_t i = 0; i < a.closed_campbell.points.size(); ++i) {
+    const auto& pa = a.closed_campbell.points[i].modes;
+    const auto& pb = b.closed_campbell.points[i].modes;
+    ASSERT_EQ(pa.size(), pb.size());
+    for (size_t k = 0; k < pa.size(); ++k) EXPECT_EQ(pa[k].lambda, pb[k].lambda);
+  }
+  ASSERT_EQ(a.harmonic.voltage.size(), b.harmonic.voltage.size());
+  for (size_t i = 0; i < a.harmonic.voltage.size(); ++i)
+    EXPECT_EQ(a.harmonic.voltage[i].peak, b.harmonic.voltage[i].peak);
+}
+
+TEST(AnalysisCache, ControllerOnlyChangesReuseStructureAndBasis) {
+  AnalysisCache cache;
+  const std::vector<std::vector<std::string>> candidates = {
+      {},                                                      // fills the cache
+      {"controllers.0.kd=0.003"},                              // controller only: both hit
+      {"controllers.0.notches.1X.q=5"},                        // controller only: both hit
+      {"controllers.0.kp=2.5"},                                // basis stiffness changes
+      {"model.bearings.left.actuator.turns=90"},               // actuator: basis stiffness changes
+      {"model.bodies.shaft.sections.0.outer_diameter=52 mm"},  // structure changes
+  };
+  std::vector<AnalysisCache::Stats> after;
+  for (const auto& sets : candidates) {
+    const Study st = Candidate(sets);
+    const RunResults cached = RunAnalyses(st, &cache);
+    const RunResults plain = RunAnalyses(st);
+    ExpectSameResults(cached, plain);
+    after.push_back(cache.stats());
+  }
+  // Expected counts follow from the keys (runner.h): one structure and one
+  // basis lookup per candidate.
+  EXPECT_EQ(after[0].structure_misses, 1);
+  EXPECT_EQ(after[0].basis_misses, 1);
+  EXPECT_EQ(after[2].structure_hits, 2);
+  EXPECT_EQ(after[2].basis_hits, 2);
+  EXPECT_EQ(after[2].basis_misses, 1);
+  EXPECT_EQ(after[3].structure_hits, 3);
+  EXPECT_EQ(after[3].basis_misses, 2);
+  EXPECT_EQ(after[4].structure_hits, 4);
+  EXPECT_EQ(after[4].basis_misses, 3);
+  EXPECT_EQ(after[5].structure_misses, 2);
+  EXPECT_EQ(after[5].basis_misses, 4);
+  // The whole model (bearings as equivalent springs) is reused likewise when
+  // its springs are unchanged.
+  EXPECT_GE(after[2].model_hits, 2);
+}
+
+}  // namespace
+}  // namespace ambsynth
