@@ -81,6 +81,10 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
     spdlog::info("sweep: {} evaluations, {} ok, {} failed, {} from the store", sum.total, sum.ok,
                  sum.failed, sum.skipped);
     std::cout << out << "\n";
+    if (sum.acceptance_failed) {
+      spdlog::error("acceptance failed: {} (summary.json 'acceptance')", sum.acceptance_message);
+      return 1;
+    }
     return 0;
   }
   if (resume)

@@ -1,6 +1,7 @@
 #include "ambsynth/engine/sweep.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -22,6 +23,8 @@
 #include "ambsynth/core/errors.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/engine/optimize.h"
+#include "ambsynth/engine/progress.h"
+#include "ambsynth/engine/sobol.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
@@ -400,6 +403,22 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
       if (nv == 0) return out;
     }
   }
+  const auto map = [&](size_t v, double t) {
+    const SweepVariable& var = spec.variables[v];
+    const double lo = var.values[0], hi = var.values[1];
+    double x = var.log_scale ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
+    return var.integer ? std::round(x) : x;
+  };
+  if (spec.method == "sobol") {  // engine/sobol.h; seed 0: the plain sequence
+    const auto pts =
+        SobolPoints(spec.samples, static_cast<int>(nv), static_cast<std::uint64_t>(spec.seed));
+    for (const auto& p : pts) {
+      std::vector<double> c(nv);
+      for (size_t v = 0; v < nv; ++v) c[v] = map(v, p[v]);
+      out.push_back(c);
+    }
+    return out;
+  }
   // Latin hypercube: each variable's range cut into `samples` strata, one point
   // per stratum (uniform inside it), strata permuted per variable (Fisher-Yates).
   const int n = spec.samples;
@@ -410,14 +429,7 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
     for (int i = 0; i < n; ++i) perm[i] = i;
     for (int i = n - 1; i > 0; --i)
       std::swap(perm[i], perm[rng.Next() % static_cast<std::uint64_t>(i + 1)]);
-    const SweepVariable& var = spec.variables[v];
-    const double lo = var.values[0], hi = var.values[1];
-    for (int i = 0; i < n; ++i) {
-      const double t = (perm[i] + rng.Uniform()) / n;
-      double x = var.log_scale ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
-      if (var.integer) x = std::round(x);
-      out[i][v] = x;
-    }
+    for (int i = 0; i < n; ++i) out[i][v] = map(v, (perm[i] + rng.Uniform()) / n);
   }
   return out;
 }
@@ -509,6 +521,8 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
                  sum.total, sum.skipped, opt.jobs);
 
   const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
+  Progress progress(fmt::format("sweep '{}'", base.name), static_cast<int>(todo.size()), stderr,
+                    isatty(fileno(stderr)) != 0);
   std::atomic<size_t> next{0};
   std::atomic<int> ok{0}, failed{0}, finished{0};
   std::mutex log_mu;
@@ -532,12 +546,8 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
         g_stop.store(true);
         return;
       }
-      const int f = ++finished;
-      if (f % std::max<int>(1, static_cast<int>(todo.size()) / 10) == 0 ||
-          f == static_cast<int>(todo.size())) {
-        std::lock_guard<std::mutex> lock(log_mu);
-        spdlog::info("sweep: {}/{} evaluated ({} failed)", f, todo.size(), failed.load());
-      }
+      ++finished;
+      progress.Done(row.status != "ok");
     }
   };
   std::vector<std::thread> threads;
@@ -546,6 +556,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   for (int w = 1; w < jobs; ++w) threads.emplace_back(worker, w);
   worker(0);
   for (auto& t : threads) t.join();
+  progress.Finish();
   if (store_error) std::rethrow_exception(store_error);
   sum.ok = ok;
   sum.failed = failed;
@@ -594,17 +605,36 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   std::map<int, Store::Row> stored;
   for (auto& r : store.Rows(run_id)) stored[r.eval_id] = r;
   const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
+  // Stages: one optimisation, or one per epsilon of the Pareto sweep.
+  std::vector<double> epsilons;
+  if (spec.pareto.enabled) epsilons = spec.pareto.values;
+  const size_t stages = std::max<size_t>(1, epsilons.size());
+  // At most max_evaluations per stage (an optimiser may stop earlier; replayed
+  // rows do not count).
+  Progress progress(fmt::format("optimize '{}'", base.name),
+                    std::max(0, static_cast<int>(stages) * spec.max_evaluations -
+                                    static_cast<int>(stored.size())),
+                    stderr, isatty(fileno(stderr)) != 0);
   SweepSummary sum;
   int next_id = 0;
   std::vector<double> memo_x;
   std::map<std::string, double> memo_m;
   bool memo_ok = false;
+  // A point evaluated before in this run (another stage's start, an optimiser
+  // revisiting a vertex) is not evaluated again and takes no new id; the map is
+  // filled in evaluation order, so a resumed run makes the same choices.
+  std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen;
   auto evaluate = [&](const std::vector<double>& x) {
     if (x == memo_x) return;
     nlohmann::json params = nlohmann::json::object();
     for (size_t v = 0; v < spec.variables.size(); ++v) params[spec.variables[v].name] = x[v];
-    const int id = next_id++;
     memo_x = x;
+    if (auto s = seen.find(params.dump()); s != seen.end()) {
+      memo_ok = s->second.first;
+      memo_m = s->second.second;
+      return;
+    }
+    const int id = next_id++;
     memo_m.clear();
     auto it = stored.find(id);
     if (it != stored.end() && it->second.params == params.dump()) {  // replay
@@ -613,6 +643,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       for (const auto& [k, v] : stored_metrics.items())
         if (!v.is_null()) memo_m[k] = v.get<double>();
       ++sum.skipped;
+      seen[params.dump()] = {memo_ok, memo_m};
       return;
     }
     if (g_stop.load()) throw std::runtime_error("stopped");
@@ -623,27 +654,24 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     memo_ok = row.status == "ok";
     ++(memo_ok ? sum.ok : sum.failed);
     store.Insert(run_id, row);
+    progress.Done(!memo_ok);
+    seen[params.dump()] = {memo_ok, memo_m};
   };
-  OptimizationProblem prob;
-  for (const auto& v : spec.variables) {
-    prob.lower.push_back(v.values[0]);
-    prob.upper.push_back(v.values[1]);
-    prob.x0.push_back(v.values[2]);
-  }
-  prob.objective = [&](const std::vector<double>& x) {
-    evaluate(x);
-    auto it = memo_m.find(spec.objective);
-    if (!memo_ok || it == memo_m.end() || !std::isfinite(it->second)) return 1e30;
-    return spec.maximize ? -it->second : it->second;
-  };
-  for (const auto& b : spec.constraints)
-    for (bool lower : {true, false}) {
-      if ((lower && !b.has_min) || (!lower && !b.has_max)) continue;
-      prob.constraints.push_back([&, b, lower](const std::vector<double>& x) {
-        evaluate(x);
-        return memo_ok ? ConstraintValue(b, memo_m, lower) : 1.0;
-      });
+  // The objective of a metrics map (a metric, or the weighted sum), NaN when missing.
+  const auto objective_of = [&](const std::map<std::string, double>& m) {
+    if (spec.terms.empty()) {
+      auto it = m.find(spec.objective);
+      return it == m.end() ? std::nan("") : it->second;
     }
+    double f = 0.0;
+    for (const auto& t : spec.terms) {
+      auto it = m.find(t.metric);
+      if (it == m.end()) return std::nan("");
+      f += t.weight * it->second / t.scale;
+    }
+    return f;
+  };
+  std::vector<MetricBound> bounds = spec.constraints;
   OptimizerOptions oo;
   oo.algorithm = spec.algorithm;
   oo.polish = spec.polish;
@@ -651,41 +679,94 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.seed = spec.seed;
   oo.constraint_tolerance = 1e-6;
   openblas_set_num_threads(1);
-  spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations", base.name,
-               spec.algorithm, spec.variables.size(), spec.max_evaluations);
+  spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations{}", base.name,
+               spec.algorithm, spec.variables.size(), spec.max_evaluations,
+               spec.pareto.enabled
+                   ? fmt::format(" for each of {} epsilons of {}", stages, spec.pareto.metric)
+                   : "");
   std::string message;
-  try {
-    message = Optimize(prob, oo).message;
-  } catch (const std::runtime_error& e) {
-    if (!g_stop.load()) throw;
-    sum.interrupted = true;
+  for (size_t stage = 0; stage < stages && !sum.interrupted; ++stage) {
+    std::vector<MetricBound> stage_bounds = bounds;
+    if (spec.pareto.enabled) {
+      MetricBound b;
+      b.metric = spec.pareto.metric;
+      b.has_max = true;
+      b.max = epsilons[stage];
+      stage_bounds.push_back(b);
+    }
+    OptimizationProblem prob;
+    for (const auto& v : spec.variables) {
+      prob.lower.push_back(v.values[0]);
+      prob.upper.push_back(v.values[1]);
+      prob.x0.push_back(v.values[2]);
+    }
+    prob.objective = [&](const std::vector<double>& x) {
+      evaluate(x);
+      const double f = objective_of(memo_m);
+      if (!memo_ok || !std::isfinite(f)) return 1e30;
+      return spec.maximize ? -f : f;
+    };
+    for (const auto& b : stage_bounds)
+      for (bool lower : {true, false}) {
+        if ((lower && !b.has_min) || (!lower && !b.has_max)) continue;
+        prob.constraints.push_back([&, b, lower](const std::vector<double>& x) {
+          evaluate(x);
+          return memo_ok ? ConstraintValue(b, memo_m, lower) : 1.0;
+        });
+      }
+    memo_x.clear();  // a new stage starts from x0 and evaluates it again (a new id)
+    try {
+      message = Optimize(prob, oo).message;
+    } catch (const std::runtime_error& e) {
+      if (!g_stop.load()) throw;
+      sum.interrupted = true;
+    }
   }
+  progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());
-  // Best feasible stored evaluation.
-  nlohmann::json best = nullptr;
-  double best_f = std::numeric_limits<double>::infinity();
+  // Best feasible stored evaluation under `bs` (every stored row counts: the
+  // epsilon-constraint optimum is the best feasible point found by any stage).
+  struct Parsed {
+    const Store::Row* row;
+    std::map<std::string, double> m;
+  };
+  std::vector<Parsed> parsed;
   for (const auto& r : rows) {
     if (r.status != "ok") continue;
-    std::map<std::string, double> m;
+    Parsed p{&r, {}};
     const nlohmann::json rm = nlohmann::json::parse(r.metrics);
     for (const auto& [k, v] : rm.items())
-      if (!v.is_null()) m[k] = v.get<double>();
-    bool feasible = m.count(spec.objective) > 0;
-    for (const auto& b : spec.constraints) {
-      if (b.has_min && ConstraintValue(b, m, true) > 1e-6) feasible = false;
-      if (b.has_max && ConstraintValue(b, m, false) > 1e-6) feasible = false;
-    }
-    if (!feasible) continue;
-    const double f = spec.maximize ? -m[spec.objective] : m[spec.objective];
-    if (f < best_f) {
-      best_f = f;
-      best = {{"eval_id", r.eval_id},
-              {"parameters", nlohmann::json::parse(r.params)},
-              {"objective", m[spec.objective]},
-              {"metrics", nlohmann::json::parse(r.metrics)}};
-    }
+      if (!v.is_null()) p.m[k] = v.get<double>();
+    parsed.push_back(std::move(p));
   }
+  const auto best_under = [&](const std::vector<MetricBound>& bs) -> const Parsed* {
+    const Parsed* best = nullptr;
+    double best_f = std::numeric_limits<double>::infinity();
+    for (const auto& p : parsed) {
+      const double f0 = objective_of(p.m);
+      if (!std::isfinite(f0)) continue;
+      bool feasible = true;
+      for (const auto& b : bs) {
+        if (b.has_min && ConstraintValue(b, p.m, true) > 1e-6) feasible = false;
+        if (b.has_max && ConstraintValue(b, p.m, false) > 1e-6) feasible = false;
+      }
+      const double f = spec.maximize ? -f0 : f0;
+      if (feasible && f < best_f) {
+        best_f = f;
+        best = &p;
+      }
+    }
+    return best;
+  };
+  const auto describe = [&](const Parsed* p) -> nlohmann::json {
+    if (!p) return nullptr;
+    return {{"eval_id", p->row->eval_id},
+            {"parameters", nlohmann::json::parse(p->row->params)},
+            {"objective", objective_of(p->m)},
+            {"metrics", nlohmann::json::parse(p->row->metrics)}};
+  };
+  const Parsed* best = best_under(bounds);
   nlohmann::json j;
   j["study"] = base.name;
   j["run_id"] = run_id;
@@ -696,7 +777,82 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
                    {"evaluations", rows.size()},
                    {"message", message},
                    {"complete", !sum.interrupted}};
-  j["optimum"] = best;
+  if (!spec.terms.empty()) {
+    nlohmann::json terms = nlohmann::json::array();
+    for (const auto& t : spec.terms)
+      terms.push_back({{"metric", t.metric}, {"weight", t.weight}, {"scale", t.scale}});
+    j["optimize"]["terms"] = terms;
+  }
+  j["optimum"] = describe(best);
+  if (spec.pareto.enabled) {
+    // pareto.csv: per epsilon the best feasible design with metric <= epsilon;
+    // `dominated` marks a point another epsilon's point beats in both metrics.
+    std::vector<const Parsed*> front;
+    for (double eps : epsilons) {
+      std::vector<MetricBound> bs = bounds;
+      MetricBound b;
+      b.metric = spec.pareto.metric;
+      b.has_max = true;
+      b.max = eps;
+      bs.push_back(b);
+      front.push_back(best_under(bs));
+    }
+    const fs::path tmp = fs::path(dir) / ".pareto.csv.tmp";
+    {
+      std::ofstream f(tmp);
+      f << "epsilon,eval_id,objective," << spec.pareto.metric << ",dominated";
+      for (const auto& v : spec.variables) f << "," << v.name;
+      f << "\n";
+      nlohmann::json pj = nlohmann::json::array();
+      for (size_t k = 0; k < front.size(); ++k) {
+        const Parsed* p = front[k];
+        f << Num(epsilons[k]) << ",";
+        if (!p) {
+          f << ",,,";
+          for (size_t v = 0; v < spec.variables.size(); ++v) f << ",";
+          f << "\n";
+          pj.push_back({{"epsilon", epsilons[k]}, {"design", nullptr}});
+          continue;
+        }
+        const double fo = objective_of(p->m), fm = p->m.at(spec.pareto.metric);
+        bool dominated = false;
+        for (const Parsed* q : front) {
+          if (!q || q == p) continue;
+          const double go = objective_of(q->m), gm = q->m.at(spec.pareto.metric);
+          const bool better_o = spec.maximize ? go >= fo : go <= fo;
+          if (better_o && gm <= fm && ((spec.maximize ? go > fo : go < fo) || gm < fm))
+            dominated = true;
+        }
+        f << p->row->eval_id << "," << Num(fo) << "," << Num(fm) << ","
+          << (dominated ? "true" : "false");
+        const nlohmann::json params = nlohmann::json::parse(p->row->params);
+        for (const auto& v : spec.variables) f << "," << Num(params.value(v.name, 0.0));
+        f << "\n";
+        pj.push_back({{"epsilon", epsilons[k]}, {"design", describe(p)}, {"dominated", dominated}});
+      }
+      j["pareto"] = {{"metric", spec.pareto.metric}, {"points", pj}};
+    }
+    fs::rename(tmp, fs::path(dir) / "pareto.csv");
+  }
+  // Acceptance (nightly jobs): exit code 1 from the CLI when it fails.
+  if (spec.acceptance.feasible || spec.acceptance.has_objective_bound) {
+    std::vector<std::string> failures;
+    if (spec.acceptance.feasible && !best) failures.push_back("no feasible design was found");
+    if (spec.acceptance.has_objective_bound) {
+      const double bound = spec.acceptance.objective_bound;
+      if (!best)
+        failures.push_back(
+            fmt::format("no feasible design to compare with the objective bound {}", Num(bound)));
+      else if (spec.maximize ? !(objective_of(best->m) >= bound)
+                             : !(objective_of(best->m) <= bound))
+        failures.push_back(fmt::format("the best feasible objective {} is not {} {}",
+                                       Num(objective_of(best->m)),
+                                       spec.maximize ? ">=" : "<=", Num(bound)));
+    }
+    sum.acceptance_failed = !failures.empty();
+    sum.acceptance_message = fmt::format("{}", fmt::join(failures, "; "));
+    j["acceptance"] = {{"passed", failures.empty()}, {"failures", failures}};
+  }
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");

@@ -34,7 +34,7 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   SweepSpec s;
   s.enabled = true;
   MapReader r(node, "sweep");
-  s.method = r.Choice("method", {"grid", "list", "lhs"}, "grid");
+  s.method = r.Choice("method", {"grid", "list", "lhs", "sobol"}, "grid");
   s.seed = r.Int("seed", 1);
   s.samples = r.Int("samples", 0);
   std::set<std::string> names;
@@ -52,7 +52,7 @@ SweepSpec ParseSweep(const ConfigNode& node) {
       const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
       if (!(to >= from)) v.Fail("to", "must not be below 'from'");
       if (var.log_scale && !(from > 0)) v.Fail("from", "must be positive on a log scale");
-      if (s.method == "lhs") {
+      if (s.method == "lhs" || s.method == "sobol") {
         var.values = {from, to};
       } else {
         const int points = v.Int("points");
@@ -69,7 +69,11 @@ SweepSpec ParseSweep(const ConfigNode& node) {
     s.variables.push_back(var);
   }
   if (s.variables.empty()) r.Fail("variables", "list at least one variable");
-  if (s.method == "lhs" && s.samples < 1) r.Fail("samples", "lhs needs samples >= 1");
+  if ((s.method == "lhs" || s.method == "sobol") && s.samples < 1)
+    r.Fail("samples", s.method + " needs samples >= 1");
+  if (s.method == "sobol" && s.variables.size() > 21)
+    r.Fail("variables", "sobol designs take at most 21 variables");
+  if (s.method == "sobol" && s.seed < 0) r.Fail("seed", "must not be negative");
   if (s.method == "list") {
     for (const auto& item : RequireSeq(r.RequiredNode("list"), "list").items()) {
       MapReader lr(item, "sweep list entry");
@@ -115,9 +119,51 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   if (o.variables.empty()) r.Fail("variables", "list at least one variable");
   {
     MapReader ob(r.RequiredNode("objective"), "optimize.objective");
-    o.objective = ob.String("metric");
     o.maximize = ob.Choice("direction", {"minimize", "maximize"}, "minimize") == "maximize";
+    if (ob.Has("metric") == ob.Has("terms"))
+      ob.Fail("metric", "give one 'metric' or a weighted sum 'terms' (not both)");
+    if (ob.Has("metric")) {
+      o.objective = ob.String("metric");
+    } else {
+      o.objective = "weighted_sum";
+      for (const auto& item : RequireSeq(ob.RequiredNode("terms"), "terms").items()) {
+        MapReader tr(item, "objective term");
+        ObjectiveTerm t;
+        t.metric = tr.String("metric");
+        t.weight = tr.Quantity("weight", dim::None(), 1.0);
+        t.scale = tr.Quantity("scale", dim::None(), 1.0);
+        if (!(t.scale > 0)) tr.Fail("scale", "must be positive");
+        tr.Finish();
+        o.terms.push_back(t);
+      }
+      if (o.terms.empty()) ob.Fail("terms", "list at least one term");
+    }
     ob.Finish();
+  }
+  if (const ConfigNode* pn = r.Node("pareto")) {
+    MapReader pr(*pn, "optimize.pareto");
+    o.pareto.enabled = true;
+    o.pareto.metric = pr.String("metric");
+    if (const ConfigNode* vals = pr.Node("values")) {
+      for (const auto& x : RequireSeq(*vals, "values").items())
+        o.pareto.values.push_back(ScalarQuantity(x, "values", dim::None()));
+    } else {
+      const double from = pr.Quantity("from", dim::None()), to = pr.Quantity("to", dim::None());
+      const int points = pr.Int("points", 5);
+      if (points < 2 || points > 1000) pr.Fail("points", "must lie in 2..1000");
+      for (int i = 0; i < points; ++i)
+        o.pareto.values.push_back(from + (to - from) * i / (points - 1));
+    }
+    if (o.pareto.values.empty()) pr.Fail("values", "list at least one epsilon");
+    pr.Finish();
+  }
+  if (const ConfigNode* an = r.Node("acceptance")) {
+    MapReader ar(*an, "optimize.acceptance");
+    o.acceptance.feasible = ar.Bool("feasible", false);
+    const char* key = o.maximize ? "objective_min" : "objective_max";
+    o.acceptance.has_objective_bound = ar.Has(key);
+    o.acceptance.objective_bound = ar.Quantity(key, dim::None(), 0.0);
+    ar.Finish();
   }
   if (const ConfigNode* c = r.Node("constraints")) {
     for (const auto& item : RequireSeq(*c, "constraints").items()) {

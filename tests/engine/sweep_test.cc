@@ -98,6 +98,24 @@ TEST(SweepCandidates, GridOrderAndLatinHypercube) {
   EXPECT_EQ(sb.size(), 50u);
   l.seed = 8;
   EXPECT_NE(SweepCandidates(l), s1);
+
+  // Sobol (engine/sobol.h) through the same mapping: with a seed (digital
+  // shift) the first 2^6 points keep one point per 1/64 stratum of each
+  // variable, on a linear and a log scale.
+  SweepSpec q = l;
+  q.method = "sobol";
+  q.samples = 64;
+  q.seed = 3;
+  const auto p1 = SweepCandidates(q);
+  ASSERT_EQ(p1.size(), 64u);
+  EXPECT_EQ(SweepCandidates(q), p1);
+  std::set<int> qa, qb;
+  for (const auto& x : p1) {
+    qa.insert(static_cast<int>(x[0] * 64));
+    qb.insert(static_cast<int>(std::log(x[1]) / std::log(100.0) * 64));
+  }
+  EXPECT_EQ(qa.size(), 64u);
+  EXPECT_EQ(qb.size(), 64u);
 }
 
 TEST(Sweep, FailedCandidatesAreRecordedAndTheSweepGoesOn) {
@@ -234,6 +252,88 @@ TEST(Optimize, StudyFindsTheConstrainedOptimumAndResumeReplays) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(StoreRows(out + "/store.sqlite").size(), rows);
   EXPECT_EQ(summary()["optimum"], j["optimum"]);
+}
+
+// The epsilon-constraint Pareto sweep on the same problem: maximise f1 subject
+// to f3 <= epsilon (the f1 <= 30 Hz bound lifted). Both frequencies rise
+// monotonically with the stiffness (a grid of the model: f3 = 83 to 176 Hz
+// over 2e5 to 2e7 N/m), so each epsilon's optimum lies on f3 = epsilon and
+// the front's f1 rises with epsilon, none dominated.
+TEST(Optimize, ParetoFrontByEpsilonConstraint) {
+  TempDir dir;
+  const std::string study = SourcePath("tests/engine/data/optimize_small.yaml");
+  const std::string out = dir.File("pareto");
+  const auto r = RunCli("run " + study + " --out " + out +
+                        " --set optimize.constraints.0.max=1000"
+                        " --set optimize.pareto.metric=modal.f3_hz --set optimize.pareto.from=100"
+                        " --set optimize.pareto.to=150 --set optimize.pareto.points=3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& pts = j["pareto"]["points"];
+  ASSERT_EQ(pts.size(), 3u) << j.dump(2);
+  double last_f1 = 0.0;
+  for (size_t k = 0; k < 3; ++k) {
+    const double eps = 100.0 + 25.0 * k;
+    ASSERT_FALSE(pts[k]["design"].is_null()) << j.dump(2);
+    const double f3 = pts[k]["design"]["metrics"]["modal.f3_hz"].get<double>();
+    const double f1 = pts[k]["design"]["objective"].get<double>();
+    EXPECT_LE(f3, eps * (1 + 1e-6));
+    EXPECT_GT(f3, eps * 0.995) << "epsilon " << eps;
+    EXPECT_GT(f1, last_f1);
+    EXPECT_FALSE(pts[k]["dominated"].get<bool>());
+    last_f1 = f1;
+  }
+  std::ifstream csv(out + "/pareto.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "epsilon,eval_id,objective,modal.f3_hz,dominated,ka");
+}
+
+// A weighted sum: maximise f1/30 - f1/60 = f1/60 under f1 <= 30 Hz: the
+// optimum is f1 = 30 Hz, objective 0.5.
+TEST(Optimize, WeightedSumObjective) {
+  TempDir dir;
+  const std::string out = dir.File("ws");
+  const std::string study = dir.File("ws.yaml");
+  std::string text =
+      ::ambsynth::testing::ReadText(SourcePath("tests/engine/data/optimize_small.yaml"));
+  const std::string single = "objective: {metric: modal.f1_hz, direction: maximize}";
+  ASSERT_NE(text.find(single), std::string::npos);
+  text.replace(text.find(single), single.size(),
+               "objective:\n    direction: maximize\n    terms:\n"
+               "      - {metric: modal.f1_hz, weight: 1, scale: 30}\n"
+               "      - {metric: modal.f1_hz, weight: -1, scale: 60}");
+  std::ofstream(study) << text;
+  const auto r = RunCli("run " + study + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_FALSE(j["optimum"].is_null()) << j.dump(2);
+  EXPECT_NEAR(j["optimum"]["objective"].get<double>(), 0.5, 1e-4);
+  EXPECT_NEAR(j["optimum"]["metrics"]["modal.f1_hz"].get<double>(), 30.0, 3e-3);
+  EXPECT_EQ(j["optimize"]["objective"], "weighted_sum");
+}
+
+// Declared acceptance for nightly jobs: the best feasible f1 is 30 Hz, so
+// "objective at least 29" passes (exit 0) and "at least 31" fails (exit 1,
+// summary.json says why; the results are still written).
+TEST(Optimize, FailedAcceptanceExitsWithCode1) {
+  TempDir dir;
+  const std::string study = SourcePath("tests/engine/data/optimize_small.yaml");
+  const auto pass = RunCli("run " + study + " --out " + dir.File("pass") +
+                           " --set optimize.acceptance.feasible=true"
+                           " --set optimize.acceptance.objective_min=29");
+  EXPECT_EQ(pass.exit_code, 0) << pass.err;
+  const auto fail = RunCli("run " + study + " --out " + dir.File("fail") +
+                           " --set optimize.acceptance.feasible=true"
+                           " --set optimize.acceptance.objective_min=31");
+  EXPECT_EQ(fail.exit_code, 1) << fail.err;
+  EXPECT_NE(fail.err.find("acceptance failed"), std::string::npos) << fail.err;
+  std::ifstream in(dir.File("fail") + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["acceptance"]["passed"].get<bool>());
+  EXPECT_NEAR(j["optimum"]["objective"].get<double>(), 30.0, 1e-3);
 }
 
 }  // namespace

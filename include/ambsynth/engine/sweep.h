@@ -3,9 +3,10 @@
 //
 // Study config:
 //   sweep:
-//     method: grid | list | lhs        # grid: full factorial (the root-locus scan)
-//     seed: 1                          # lhs
-//     samples: 50                      # lhs
+//     method: grid | list | lhs | sobol  # grid: full factorial (the root-locus scan)
+//     seed: 1                          # lhs; sobol (0: the plain sequence, > 0: a
+//                                      #   random digital shift, engine/sobol.h)
+//     samples: 50                      # lhs, sobol (2^m samples keep Sobol's balance)
 //     variables:
 //       - {name: kp, path: controllers.0.kp, from: 2, to: 20, points: 10, scale: linear | log}
 //       - {name: kd, paths: [controllers.0.kd, controllers.1.kd], values: [1e-4, 2e-4]}
@@ -68,6 +69,9 @@ struct SweepOptions {
 struct SweepSummary {
   int total = 0, ok = 0, failed = 0, skipped = 0;  ///< skipped: already in the store (resume)
   bool interrupted = false;
+  /// The study's declared acceptance (optimize.acceptance) failed: exit code 1.
+  bool acceptance_failed = false;
+  std::string acceptance_message;
 };
 
 /// Checks that every variable's paths resolve and give a valid study with the

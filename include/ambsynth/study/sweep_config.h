@@ -11,7 +11,7 @@ namespace ambsynth {
 struct SweepVariable {
   std::string name;
   std::vector<std::string> paths;
-  std::vector<double> values;  ///< grid values (grid/list) or [lo, hi] (lhs)
+  std::vector<double> values;  ///< grid values (grid/list) or [lo, hi] (lhs, sobol)
   bool log_scale = false;
   bool integer = false;
   SourceMark mark;
@@ -46,6 +46,28 @@ struct MetricBound {
 ///     variables: [{name, path | paths, from, to, start}]   # start: default mid-range
 ///     objective: {metric: voltage.peak_max_V, direction: minimize | maximize}
 ///     constraints: [{metric: stability.stable, min: 1}, {metric: voltage.margin_min, min: 0.2}]
+/// One term of a weighted-sum objective: weight * metric / scale.
+struct ObjectiveTerm {
+  std::string metric;
+  double weight = 1.0;
+  double scale = 1.0;
+};
+
+/// The epsilon-constraint Pareto sweep: for each epsilon of `values`, one
+/// optimisation of the objective with the extra constraint metric <= epsilon.
+struct ParetoSpec {
+  bool enabled = false;
+  std::string metric;
+  std::vector<double> values;
+};
+
+/// What a nightly job checks: the run fails (exit code 1) when it does not hold.
+struct AcceptanceSpec {
+  bool feasible = false;  ///< a feasible design exists
+  bool has_objective_bound = false;
+  double objective_bound = 0.0;  ///< the best feasible objective is below (minimize) / above
+};
+
 struct OptimizeSpec {
   bool enabled = false;
   std::string algorithm = "COBYLA";
@@ -53,9 +75,12 @@ struct OptimizeSpec {
   int max_evaluations = 200;
   int seed = 1;
   std::vector<SweepVariable> variables;  ///< values = {from, to, start}
-  std::string objective;
+  std::string objective;                 ///< metric name, or "weighted_sum" with `terms`
+  std::vector<ObjectiveTerm> terms;
   bool maximize = false;
   std::vector<MetricBound> constraints;
+  ParetoSpec pareto;
+  AcceptanceSpec acceptance;
 };
 
 OptimizeSpec ParseOptimize(const ConfigNode& node);
