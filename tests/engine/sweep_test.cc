@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "ambsynth/study/config_tree.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
 #include "testutil/testutil.h"
 
 namespace ambsynth {
@@ -252,6 +254,27 @@ TEST(Optimize, StudyFindsTheConstrainedOptimumAndResumeReplays) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(StoreRows(out + "/store.sqlite").size(), rows);
   EXPECT_EQ(summary()["optimum"], j["optimum"]);
+}
+
+// The KS aggregates (engine/sweep.h) against their closed forms: damping
+// ratios {0.01, 0.02} and real parts {-5, -3} 1/s at two speeds.
+TEST(Metrics, KreisselmeierSteinhauserAggregates) {
+  Study st;
+  RunResults res;
+  res.stability.resize(2);
+  res.closed_campbell.points.resize(2);
+  const double z[2] = {0.01, 0.02}, sr[2] = {-5.0, -3.0};
+  for (int k = 0; k < 2; ++k) {
+    Mode md;
+    md.damping_ratio = z[k];
+    md.lambda = {sr[k], 100.0};
+    res.closed_campbell.points[k].modes.push_back(md);
+  }
+  const auto m = Metrics(st, res);
+  // -(1/1000) ln(exp(-10) + exp(-20)) and ln(exp(-5) + exp(-3)).
+  EXPECT_NEAR(m.at("stability.ks_min_damping_ratio"), 0.01 - std::log1p(std::exp(-10.0)) / 1000,
+              1e-15);
+  EXPECT_NEAR(m.at("stability.ks_abscissa_per_s"), -3.0 + std::log1p(std::exp(-2.0)), 1e-12);
 }
 
 // The epsilon-constraint Pareto sweep on the same problem: maximise f1 subject
