@@ -54,8 +54,12 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
 }
 
 int Run(const std::string& file, const std::vector<std::string>& sets, std::string out, int jobs,
-        bool resume) {
+        bool resume, bool single) {
   Study st = LoadStudy(file, sets);
+  if (single) {  // --single: the base design's analyses, ignoring sweep/optimize
+    st.sweep.enabled = false;
+    st.optimize.enabled = false;
+  }
   if (st.sweep.enabled || st.optimize.enabled) {
     if (out.empty()) {
       std::string hash_input = ReadFile(file);
@@ -155,6 +159,10 @@ int main(int argc, char** argv) {
   run->add_option("--jobs", jobs, "Parallel evaluations of a sweep")->check(CLI::Range(1, 256));
   run->add_flag("--resume", resume,
                 "Continue the sweep stored in --out, evaluating only what is missing");
+  bool single = false;
+  run->add_flag("--single", single,
+                "Run the study's analyses once on its base design (with --set), ignoring its "
+                "sweep or optimize block (e.g. to check an optimum from best_overrides.txt)");
 
   double max_voltage = 0.0;
   auto* actuator = app.add_subcommand(
@@ -184,7 +192,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*validate) return Validate(file, sets);
-    if (*run) return Run(file, sets, out, jobs, resume);
+    if (*run) return Run(file, sets, out, jobs, resume, single);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);
     if (*exp) return Export(file, sets, export_rpm, out);
   } catch (const InputError& e) {

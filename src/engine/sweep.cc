@@ -668,11 +668,14 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   // revisiting a vertex) is not evaluated again and takes no new id; the map is
   // filled in evaluation order, so a resumed run makes the same choices.
   std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen;
-  auto evaluate = [&](const std::vector<double>& x) {
-    if (x == memo_x) return;
+  auto evaluate = [&](const std::vector<double>& x_raw) {
+    if (x_raw == memo_x) return;
+    std::vector<double> x = x_raw;  // the design: integer variables rounded
+    for (size_t v = 0; v < x.size(); ++v)
+      if (spec.variables[v].integer) x[v] = std::round(x[v]);
     nlohmann::json params = nlohmann::json::object();
     for (size_t v = 0; v < spec.variables.size(); ++v) params[spec.variables[v].name] = x[v];
-    memo_x = x;
+    memo_x = x_raw;
     if (auto s = seen.find(params.dump()); s != seen.end()) {
       memo_ok = s->second.first;
       memo_m = s->second.second;
@@ -758,7 +761,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
           return memo_ok ? ConstraintValue(b, memo_m, lower) : 1.0;
         });
       }
-    memo_x.clear();  // a new stage starts from x0 and evaluates it again (a new id)
+    memo_x.clear();  // a new stage starts from x0 (found in `seen`, not evaluated again)
     try {
       message = Optimize(prob, oo).message;
     } catch (const std::runtime_error& e) {
@@ -828,6 +831,19 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     j["optimize"]["terms"] = terms;
   }
   j["optimum"] = describe(best);
+  if (best) {
+    // The optimum as --set overrides of the study (one PATH=VALUE per line), so
+    // that `ambsynth run STUDY --single $(sed 's/^/--set /' best_overrides.txt)`
+    // re-runs the design alone (at other resolutions with more --set).
+    const nlohmann::json params = nlohmann::json::parse(best->row->params);
+    const fs::path tmp = fs::path(dir) / ".best_overrides.txt.tmp";
+    {
+      std::ofstream f(tmp);
+      for (const auto& v : spec.variables)
+        for (const auto& path : v.paths) f << path << "=" << Num(params.value(v.name, 0.0)) << "\n";
+    }
+    fs::rename(tmp, fs::path(dir) / "best_overrides.txt");
+  }
   if (spec.pareto.enabled) {
     // pareto.csv: per epsilon the best feasible design with metric <= epsilon;
     // `dominated` marks a point another epsilon's point beats in both metrics.

@@ -108,6 +108,10 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
     MapReader v(item, "optimize variable");
     SweepVariable var = ParseVariableHead(item, &v, &names);
+    // integer: the optimiser moves continuously, the design takes the nearest
+    // integer (the objective is piecewise constant in it; fine for the
+    // derivative-free algorithms, not for Ipopt).
+    var.integer = v.Bool("integer", false);
     const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
     if (!(to > from)) v.Fail("to", "must be above 'from'");
     const double start = v.Quantity("start", dim::None(), 0.5 * (from + to));
