@@ -35,7 +35,14 @@
 #
 # Constraints (optimize.constraints below):
 #   - stable at every speed of the closed-loop grid (41 speeds, 500 rpm apart),
-#     in the 2200 Hz band (the issue's band: 2 x the controller cut-off);
+#     in the 2200 Hz band (the issue's band: 2 x the controller cut-off), as
+#     spectral abscissa <= -0.1 1/s (the housing modes sit at -0.14 1/s). Not
+#     as `stability.stable >= 1`: a 0/1 step gives COBYLA's linear constraint
+#     models nothing to follow, and neither does the damping ratio of -1 of a
+#     statically unstable design (a positive real pole), whereas the abscissa
+#     is that pole and falls continuously as Kp or the bias grows. A first run
+#     with the step constraint walked into statically unstable designs (low Kp,
+#     few turns: low voltage) and never came back;
 #   - minimum damping ratio in band >= 0.1 %: the housing's structural modes
 #     (0.13 % structural damping, which the bearings do not see) set a floor
 #     that no bearing design changes; every mode the loop does move must be
@@ -98,6 +105,7 @@ optimize:
   algorithm: COBYLA
   max_evaluations: 120
   seed: 1
+  initial_step: 0.05  # of each range: a local search from the hand-tuned start
   variables:
     - name: turns
       paths: [model.bearings.brg_left.actuator.turns, model.bearings.brg_right.actuator.turns]
@@ -135,13 +143,20 @@ optimize:
       from: 4
       to: 20
       start: 10
-  objective: {metric: voltage.peak_max_V, direction: minimize}
+  # In units of 100 V (a weighted sum of one term): COBYLA's merit function
+  # weighs the objective against the constraint violations, which are scaled
+  # to O(1) (engine/sweep.h); in plain volts (5-70 V) the objective outweighed
+  # a sensitivity peak of 8 against its bound of 3 and the search stayed
+  # infeasible.
+  objective:
+    direction: minimize
+    terms: [{metric: voltage.peak_max_V, weight: 1, scale: 100}]
   constraints:
-    - {metric: stability.stable, min: 1}
+    - {metric: stability.spectral_abscissa_max_per_s, max: -0.1}
     - {metric: stability.min_damping_ratio, min: 0.001}
     - {metric: sensitivity.peak_max, max: 3}
     - {metric: voltage.margin_min, min: 0.2}
     - {metric: displacement.ratio_max, max: 0.3}
     - {metric: actuator.load_capacity_N, min: 90}
     - {metric: actuator.bias_flux_ratio, max: 0.5}
-  acceptance: {feasible: true, objective_max: 5647}
+  acceptance: {feasible: true, objective_max: 56.47}  # the baseline's 5647 V, in 100 V

@@ -78,6 +78,11 @@ OptimizationResult RunNlopt(const OptimizationProblem& p, const OptimizerOptions
       nlopt_add_inequality_constraint(opt, NloptConstraint,
                                       const_cast<void*>(static_cast<const void*>(&g)),
                                       o.constraint_tolerance);
+  if (o.initial_step > 0) {
+    std::vector<double> dx(n);
+    for (unsigned i = 0; i < n; ++i) dx[i] = o.initial_step * (p.upper[i] - p.lower[i]);
+    nlopt_set_initial_step(opt, dx.data());
+  }
   nlopt_set_maxeval(opt, o.max_evaluations);
   nlopt_set_xtol_rel(opt, o.xtol_rel);
   nlopt_set_ftol_rel(opt, o.ftol_rel);

@@ -724,6 +724,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.polish = spec.polish;
   oo.max_evaluations = spec.max_evaluations;
   oo.seed = spec.seed;
+  oo.initial_step = spec.initial_step;
   oo.constraint_tolerance = 1e-6;
   openblas_set_num_threads(1);
   spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations{}", base.name,

@@ -318,6 +318,34 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
     const std::string& part = parts[i];
     if (part.empty()) throw InputError(cl, "empty segment in override path", "--set", path);
     bool last = (i + 1 == parts.size());
+    if (part == "*") {
+      // Wildcard: the rest of the path in every element of this list or
+      // mapping (e.g. model.bearings.*.actuator.turns).
+      std::vector<ConfigNode*> children;
+      if (node->IsSeq())
+        for (auto& item : node->mutable_items()) children.push_back(&item);
+      if (node->IsMap())
+        for (auto& entry : node->mutable_entries()) children.push_back(&entry.second);
+      if (children.empty())
+        throw InputError(cl,
+                         fmt::format("override path does not resolve: '*' after '{}' needs a "
+                                     "non-empty list or mapping",
+                                     walked),
+                         "--set", path);
+      std::string rest;
+      for (size_t k = i + 1; k < parts.size(); ++k) rest += (rest.empty() ? "" : ".") + parts[k];
+      for (ConfigNode* child : children) {
+        if (rest.empty()) {
+          if (child->IsMap() || child->IsSeq())
+            throw InputError(cl, "override path names a mapping or list, not a scalar", "--set",
+                             path);
+          *child = ConfigNode::Scalar(value, cl);
+        } else {
+          ApplyOverride(child, rest, value);
+        }
+      }
+      return;
+    }
     if (node->IsMap()) {
       ConfigNode* child = node->FindMutable(part);
       if (!child) {

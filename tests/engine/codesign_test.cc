@@ -57,6 +57,7 @@ TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   const auto& m = opt["metrics"];
   // Every constraint of the study file holds at the optimum.
   EXPECT_EQ(m["stability.stable"].get<double>(), 1.0);
+  EXPECT_LE(m["stability.spectral_abscissa_max_per_s"].get<double>(), -0.1 + 1e-6);
   EXPECT_GE(m["stability.min_damping_ratio"].get<double>(), 0.001 - 1e-6);
   EXPECT_LE(m["sensitivity.peak_max"].get<double>(), 3.0 + 3e-6);
   EXPECT_GE(m["voltage.margin_min"].get<double>(), 0.2 - 1e-6);
@@ -68,8 +69,8 @@ TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   ASSERT_GE(rows.size(), 10u);
   const double start =
       nlohmann::json::parse(std::get<2>(rows[0]))["voltage.peak_max_V"].get<double>();
-  EXPECT_LT(opt["objective"].get<double>(), 0.95 * start);
-  EXPECT_LT(opt["objective"].get<double>(), 120.0);
+  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), 0.95 * start);
+  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), 120.0);
   // Reproducible: the same seed gives the same evaluations.
   const auto rb = RunCli("run " + study + " --out " + b + kCiResolution);
   ASSERT_EQ(rb.exit_code, 0) << rb.err;

@@ -232,6 +232,23 @@ TEST(ConfigOverride, ByElementName) {
   EXPECT_EQ(ScalarAt(root, "model.materials.0.density"), "8000 kg/m^3");
 }
 
+TEST(ConfigOverride, WildcardSetsEveryElement) {
+  ConfigNode root = LoadConfigString(
+      "bearings:\n  - {name: a, turns: 100, gap: 1}\n  - {name: b, turns: 120}\n", "w.yaml");
+  ApplyOverride(&root, "bearings.*.turns=90");
+  EXPECT_EQ(ScalarAt(root, "bearings.0.turns"), "90");
+  EXPECT_EQ(ScalarAt(root, "bearings.1.turns"), "90");
+  EXPECT_EQ(ScalarAt(root, "bearings.0.gap"), "1");
+  // A mapping's values too; an empty one, or a wildcard ending on a mapping,
+  // is an error naming the path.
+  ConfigNode m = LoadConfigString("q: {x: 1, y: 2}\nempty: []\n", "m.yaml");
+  ApplyOverride(&m, "q.*=3");
+  EXPECT_EQ(ScalarAt(m, "q.x"), "3");
+  EXPECT_EQ(ScalarAt(m, "q.y"), "3");
+  EXPECT_EQ(ExpectInputError([&] { ApplyOverride(&m, "empty.*.k=1"); }).value(), "empty.*.k");
+  EXPECT_EQ(ExpectInputError([&] { ApplyOverride(&root, "bearings.*=1"); }).value(), "bearings.*");
+}
+
 TEST(ConfigOverride, ValueMayContainEquals) {
   ConfigNode root = LoadConfigFile(StudyFile());
   ApplyOverride(&root, "study.description=a=b");

@@ -39,6 +39,10 @@ struct OptimizerOptions {
   double ftol_rel = 1e-12;
   double constraint_tolerance = 1e-8;
   int seed = 1;
+  /// NLopt's initial step per variable as a fraction of its range (0: NLopt's
+  /// default, which for COBYLA is a large step); a small step keeps a local
+  /// search near a good start (e.g. a feasible hand-tuned design).
+  double initial_step = 0.0;
 };
 
 struct OptimizationResult {

@@ -14,7 +14,8 @@
 //       4, integer: true}
 //     list: [{kp: 6, kd: 2e-4}, ...]   # method list: one mapping per candidate
 // A variable's value is written in SI (a bare number) at each of its paths
-// (the `--set` mechanism, config_tree.h), so derived quantities follow (turns
+// (the `--set` mechanism, config_tree.h; a `*` segment stands for every
+// element, e.g. model.bearings.*.actuator.turns), so derived quantities follow (turns
 // change Ki, Ks, L, R). Evaluation ids are the DOE order, 0-based: grid points
 // vary the last variable fastest.
 //
