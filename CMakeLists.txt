@@ -54,11 +54,38 @@ file(GLOB_RECURSE AMBSYNTH_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cc)
-add_library(ambsynth_core ${AMBSYNTH_SOURCES})
+# Version header: project version and the git revision at configure time.
+find_package(Git QUIET)
+set(AMBSYNTH_GIT_REVISION "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty
+                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_describe OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE git_result ERROR_QUIET)
+  if(git_result EQUAL 0 AND git_describe)
+    set(AMBSYNTH_GIT_REVISION "${git_describe}")
+  endif()
+endif()
+set(AMBSYNTH_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+configure_file(cmake/version.h.in ${AMBSYNTH_GENERATED_DIR}/ambsynth/version.h @ONLY)
+# plotly.js (third_party/plotly, vendored from npm) compiled into the binary for
+# the self-contained HTML reports (src/report/html_report.cc).
+set(AMBSYNTH_PLOTLY_CC ${AMBSYNTH_GENERATED_DIR}/plotly_js.cc)
+add_custom_command(
+  OUTPUT ${AMBSYNTH_PLOTLY_CC}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/third_party/plotly/plotly.min.js
+          -DOUTPUT=${AMBSYNTH_PLOTLY_CC} -DSYMBOL=kPlotlyJs
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/third_party/plotly/plotly.min.js
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding plotly.min.js"
+  VERBATIM)
+add_library(ambsynth_core ${AMBSYNTH_SOURCES} ${AMBSYNTH_PLOTLY_CC})
 add_library(ambsynth::core ALIAS ambsynth_core)
 target_include_directories(ambsynth_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${LAPACKE_INCLUDE_DIR} ${SUITESPARSE_INCLUDE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${AMBSYNTH_GENERATED_DIR} ${LAPACKE_INCLUDE_DIR}
+          ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(ambsynth_core
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json

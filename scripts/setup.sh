@@ -17,6 +17,11 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev
   libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev
   libnlopt-dev coinor-libipopt-dev libceres-dev
+  # The browser test of the HTML reports (CTest report_browser): headless
+  # Chromium driven by the npm package playwright-core (tests/browser).
+  chromium nodejs npm
+  # scripts/nightly.sh reads `ambsynth compare --format json` with jq.
+  jq
 )
 
 missing=()
@@ -29,6 +34,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -ne 0 ] && SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The browser test's npm dependency (pinned by tests/browser/package-lock.json).
+if [ ! -d tests/browser/node_modules ]; then
+  npm ci --prefix tests/browser --no-audit --no-fund >/dev/null
 fi
 
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" >/dev/null

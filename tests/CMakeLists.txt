@@ -9,7 +9,7 @@ target_compile_definitions(ambsynth_testutil PUBLIC
   AMBSYNTH_CLI="$<TARGET_FILE:ambsynth>")
 
 # One executable per layer.
-foreach(layer core rotor magnetics control system analysis study engine)
+foreach(layer core rotor magnetics control system analysis study report engine)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
   if(layer_tests)
     add_executable(${layer}_tests ${layer_tests})
@@ -38,3 +38,18 @@ if(AMBSYNTH_BUILD_BENCHMARKS)
   target_link_libraries(bench_harmonic PRIVATE ambsynth::core benchmark::benchmark)
   target_compile_definitions(bench_harmonic PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Browser check of the HTML reports (tests/browser): renders the flywheel
+# baseline report, a sweep report and a comparison in headless Chromium.
+# Skipped (exit 77) only when chromium, node or playwright-core is missing.
+add_test(NAME report_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run_browser_test.sh
+                 $<TARGET_FILE:ambsynth> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# scripts/nightly.sh: unchanged model passes, a worse controller fails with
+# the regression named (tests/scripts/nightly_test.sh).
+add_test(NAME nightly_script
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/nightly_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ambsynth>)
+set_tests_properties(nightly_script PROPERTIES TIMEOUT 300)

@@ -15,7 +15,9 @@
 #include "ambsynth/core/units.h"
 #include "ambsynth/engine/sweep.h"
 #include "ambsynth/report/actuator_report.h"
+#include "ambsynth/report/compare.h"
 #include "ambsynth/report/export.h"
+#include "ambsynth/report/html_report.h"
 #include "ambsynth/report/run_output.h"
 #include "ambsynth/rotor/rotor_model.h"
 #include "ambsynth/study/bearing_config.h"
@@ -101,6 +103,7 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   info.overrides = sets;
   info.config_hash = HashText(hash_input);
   info.run_id = MakeRunId(info.config_hash);
+  info.started = UtcNowIso();
   if (out.empty()) out = (std::filesystem::path("results") / st.name / info.run_id).string();
   spdlog::info("study '{}': running {}", st.name, file);
   RunResults res = RunAnalyses(st);
@@ -130,6 +133,36 @@ int Export(const std::string& file, const std::vector<std::string>& sets, double
            const std::string& out) {
   Study st = LoadStudy(file, sets);
   ExportClosedLoop(out, st, RpmToRadPerSec(rpm));
+  std::cout << out << "\n";
+  return 0;
+}
+
+int Report(const std::string& dir, const std::string& out) {
+  const std::string path =
+      out.empty() ? (std::filesystem::path(dir) / "report.html").string() : out;
+  WriteRunReportFile(dir, path);
+  std::cout << path << "\n";
+  return 0;
+}
+
+int Compare(const std::vector<std::string>& specs, const std::string& format,
+            const std::string& out) {
+  const CompareFormat f = format == "json"  ? CompareFormat::kJson
+                          : format == "csv" ? CompareFormat::kCsv
+                                            : CompareFormat::kHtml;
+  if (f == CompareFormat::kHtml && out.empty())
+    throw InputError(SourceMark{"<command line>", 0, 0},
+                     "compare: the HTML comparison needs --out FILE.html (or use --format "
+                     "json|csv for stdout)",
+                     "--out");
+  const std::string text = CompareRuns(specs, f);
+  if (out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  std::ofstream o(out, std::ios::binary);
+  o << text;
+  if (!o) throw InputError(SourceMark{out, 0, 0}, "cannot write the comparison");
   std::cout << out << "\n";
   return 0;
 }
@@ -184,6 +217,21 @@ int main(int argc, char** argv) {
   exp->add_option("--out", out, "Output directory")->required();
   exp->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
 
+  std::string run_dir;
+  auto* report = app.add_subcommand(
+      "report", "Rebuild the HTML report of a run directory from its files alone");
+  report->add_option("run_dir", run_dir, "Run directory (written by ambsynth run)")->required();
+  report->add_option("--out", out, "Output file (default RUN_DIR/report.html)");
+
+  std::vector<std::string> candidates;
+  std::string format = "html";
+  auto* compare = app.add_subcommand(
+      "compare", "Compare candidate designs: RUN_DIR or RUN_DIR:EVAL_ID (a sweep evaluation)");
+  compare->add_option("candidates", candidates, "RUN_DIR[:EVAL_ID] ...")->required();
+  compare->add_option("--out", out, "Output file (default stdout for json and csv)");
+  compare->add_option("--format", format, "html (default), json or csv")
+      ->check(CLI::IsMember({"html", "json", "csv"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -195,6 +243,8 @@ int main(int argc, char** argv) {
     if (*run) return Run(file, sets, out, jobs, resume, single);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);
     if (*exp) return Export(file, sets, export_rpm, out);
+    if (*report) return Report(run_dir, out);
+    if (*compare) return Compare(candidates, format, out);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

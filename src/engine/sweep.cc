@@ -26,6 +26,7 @@
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
 #include "ambsynth/magnetics/bearing.h"
+#include "ambsynth/report/html_report.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
@@ -622,6 +623,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  WriteRunReport(dir);
   return sum;
 }
 
@@ -917,6 +919,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  WriteRunReport(dir);
   return sum;
 }
 

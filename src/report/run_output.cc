@@ -10,10 +10,13 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "ambsynth/core/units.h"
 #include "ambsynth/report/actuator_report.h"
+#include "ambsynth/report/html_report.h"
 #include "ambsynth/report/tables.h"
+#include "ambsynth/version.h"
 
 namespace ambsynth {
 
@@ -36,6 +39,86 @@ std::string MakeRunId(const std::string& config_hash) {
   std::strftime(buf, sizeof(buf), "%Y%m%dT%H%M%SZ", &tm);
   return fmt::format("{}-{}", buf, config_hash.substr(0, 8));
 }
+
+std::string UtcNowIso() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+namespace {
+
+std::string IsoOf(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// The controller chains per bearing axis (study.controllers[j] is bearing j/2,
+// axis x for even j), in the units of the report.
+nlohmann::json ControllersJson(const Study& study) {
+  constexpr double kTwoPi = 6.283185307179586;
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t j = 0; j < study.controllers.size(); ++j) {
+    const ControllerSpec& c = study.controllers[j];
+    nlohmann::json jc;
+    jc["bearing"] = j / 2 < study.bearings.size() ? study.bearings[j / 2].name : std::string();
+    jc["axis"] = j % 2 == 0 ? "x" : "y";
+    jc["kp"] = c.kp;
+    jc["tau_p_s"] = c.tau_p;
+    jc["kd_s"] = c.kd;
+    jc["tau_d_s"] = c.tau_d;
+    jc["kint"] = c.kint;
+    jc["tau_int_s"] = c.tau_int;
+    nlohmann::json leads = nlohmann::json::array();
+    for (const auto& l : c.leads) {
+      // Given by centre and gain (z0 = -centre/sqrt(gain), p0 = -centre*sqrt(gain),
+      // Kld = gain; control/blocks.h) or by zero, pole and gain.
+      const bool by_centre = l.centre > 0;
+      const double z0 = by_centre ? -l.centre / std::sqrt(l.gain) : l.z0;
+      const double p0 = by_centre ? -l.centre * std::sqrt(l.gain) : l.p0;
+      nlohmann::json jl = {{"zero_hz", -z0 / kTwoPi},
+                           {"pole_hz", -p0 / kTwoPi},
+                           {"gain", by_centre ? l.gain : l.kld}};
+      if (by_centre) jl["centre_hz"] = l.centre / kTwoPi;
+      leads.push_back(jl);
+    }
+    jc["leads"] = leads;
+    nlohmann::json notches = nlohmann::json::array();
+    for (const auto& n : c.notches) {
+      nlohmann::json jn = {{"name", n.name},
+                           {"tracking", n.tracking},
+                           {"q", n.q},
+                           {"on_from_rpm", RadPerSecToRpm(n.on_from)},
+                           {"on_to_rpm", n.on_to > 0 ? RadPerSecToRpm(n.on_to) : 0.0}};
+      if (n.tracking)
+        jn["harmonic"] = n.harmonic;
+      else
+        jn["centre_hz"] = n.centre / kTwoPi;
+      notches.push_back(jn);
+    }
+    jc["notches"] = notches;
+    jc["lowpass_hz"] = c.lowpass / kTwoPi;
+    jc["lowpass_order"] = c.lowpass_order;
+    jc["delay_s"] = c.delay;
+    jc["delay_order"] = c.delay_order;
+    out.push_back(jc);
+  }
+  return out;
+}
+
+std::string Hostname() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
 
 void WriteStaged(const std::string& dir,
                  const std::function<void(const std::string& stage)>& write) {
@@ -97,7 +180,17 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     j["study_file"] = info.study_file;
     j["config_hash"] = info.config_hash;
     j["overrides"] = info.overrides;
-    j["ambsynth_version"] = "0.1.0";
+    j["ambsynth_version"] = kVersion;
+    j["ambsynth_revision"] = kGitRevision;
+    const std::string finished = UtcNowIso();
+    j["started"] =
+        !info.started.empty()
+            ? info.started
+            : IsoOf(std::time(nullptr) - static_cast<std::time_t>(std::ceil(res.seconds)));
+    j["finished"] = finished;
+    j["machine"] = {{"hostname", Hostname()},
+                    {"cores", static_cast<int>(std::thread::hardware_concurrency())}};
+    if (!study.controllers.empty()) j["controllers"] = ControllersJson(study);
     nlohmann::json bodies = nlohmann::json::array();
     for (size_t b = 0; b < model.spec().bodies.size(); ++b) {
       const BodySpec& body = model.spec().bodies[b];
@@ -208,6 +301,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     j["warnings"] = res.warnings;
     j["elapsed_s"] = res.seconds;
     std::ofstream((stage / "summary.json").string()) << j.dump(2) << '\n';
+    // Last, from the files above alone; a failure is a warning, the tables stay.
+    WriteRunReport(stage_dir);
   });
 }
 

@@ -16,7 +16,13 @@ struct RunOutputInfo {
   std::string run_id;
   std::vector<std::string> overrides;
   std::string config_hash;
+  /// UTC ISO 8601 start of the run (summary.json `started`); empty: the
+  /// analyses' start estimated from their wall time.
+  std::string started;
 };
+
+/// The current UTC time as ISO 8601 ("YYYY-MM-DDTHH:MM:SSZ").
+std::string UtcNowIso();
 
 /// A run id "YYYYMMDDTHHMMSSZ-xxxxxxxx" from the current UTC time and a hash.
 std::string MakeRunId(const std::string& config_hash);
@@ -31,7 +37,8 @@ std::string HashText(const std::string& text);
 void WriteStaged(const std::string& dir,
                  const std::function<void(const std::string& stage)>& write);
 
-/// Writes all tables and summary.json to `dir` (replacing an existing run there).
+/// Writes all tables, summary.json and report.html (report/html_report.h; a
+/// report failure is only a warning) to `dir` (replacing an existing run there).
 void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& results,
                        const RunOutputInfo& info);
 

@@ -74,7 +74,7 @@ struct OptimizeSpec {
   bool polish = false;
   int max_evaluations = 200;
   int seed = 1;
-  double initial_step = 0.0;  ///< fraction of each range (engine/optimize.h); 0: default
+  double initial_step = 0.0;             ///< fraction of each range (engine/optimize.h); 0: default
   std::vector<SweepVariable> variables;  ///< values = {from, to, start}
   std::string objective;                 ///< metric name, or "weighted_sum" with `terms`
   std::vector<ObjectiveTerm> terms;

@@ -1,0 +1,46 @@
+// Side-by-side comparison of candidate designs (`ambsynth compare`), from run
+// directories alone (report/html_report.h reads the same files).
+//
+// A candidate is `RUN_DIR` (a single run: parameters are its `--set`
+// overrides, metrics are built from summary.json and the tables under the
+// sweep metric names of engine/sweep.h; an optimisation run directory stands
+// for its optimum) or `RUN_DIR:EVAL_ID` (one evaluation of a sweep or an
+// optimisation: parameters and metrics from store.sqlite / evaluations.csv;
+// no curves). Violations are the constraint violations of an optimisation's
+// evaluation (the constraints of the study file named by summary.json
+// `study_file`; empty when there are none or the file cannot be read) and a
+// failed evaluation.
+//
+// JSON (--format json), stable for scripts:
+//   {"candidates": [{"label": "<dir basename or basename:eval>", "run_dir": "<as given>",
+//                    "eval_id": null | int, "parameters": {...},
+//                    "metrics": {"name": number | null, ...}, "violations": ["..."]}],
+//    "metrics": [{"name": "...", "direction": "lower" | "higher" | "none",
+//                 "best": <candidate index> | null}]}
+// `metrics` lists the union of the candidates' metric names, sorted. `best`
+// is the index of the candidate with the better value (the first of equal
+// ones); null when the direction is "none", no candidate has a value, or all
+// candidates with a value (two or more) tie within 1e-12 relative.
+//
+// CSV (--format csv): `kind,name,direction,best,<label>...` with rows
+// `parameter`, `metric` (best: the best candidate's label) and one
+// `violations` row (violations joined by "; ").
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ambsynth {
+
+enum class CompareFormat { kHtml, kJson, kCsv };
+
+/// Which way a metric is better: "lower", "higher" or "none".
+std::string MetricDirection(const std::string& metric);
+
+/// The comparison of the candidates `specs` ("RUN_DIR" or "RUN_DIR:EVAL_ID")
+/// as a document of `format`. InputError naming the directory or file for a
+/// bad candidate (not a run directory, unknown evaluation, a sweep directory
+/// without an EVAL_ID).
+std::string CompareRuns(const std::vector<std::string>& specs, CompareFormat format);
+
+}  // namespace ambsynth

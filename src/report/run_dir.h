@@ -1,0 +1,84 @@
+// Reading a run directory (results/README.md): CSV tables, summary.json, the
+// sweep store, and the metrics of a single run under the sweep metric names.
+// Private to src/report (the HTML report and the comparison).
+#pragma once
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ambsynth::rundir {
+
+/// A CSV table as text cells (quoted cells unquoted).
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  /// Column index of `name`, -1 when absent.
+  int Col(const std::string& name) const;
+  /// Cell as a number (NaN when empty or not a number, or the column is absent).
+  double Num(size_t row, int col) const;
+  const std::string& Str(size_t row, int col) const;
+};
+
+/// Whether DIR/name exists as a regular file.
+bool Has(const std::string& dir, const std::string& name);
+/// Reads DIR/name; InputError naming the file when it cannot be read.
+CsvTable ReadCsv(const std::string& dir, const std::string& name);
+/// Parses DIR/name; InputError naming the file when missing or invalid.
+nlohmann::json ReadJson(const std::string& dir, const std::string& name);
+/// summary.json of a run directory, checking that `dir` is one (InputError otherwise).
+nlohmann::json ReadSummary(const std::string& dir);
+
+/// Whether the run directory holds a sweep or an optimisation (store.sqlite or
+/// evaluations.csv).
+bool IsSweep(const std::string& dir);
+
+/// One stored evaluation of a sweep or optimisation.
+struct Evaluation {
+  int eval_id = 0;
+  std::string status;             ///< ok | failed
+  std::string message;            ///< failure message
+  std::string started, finished;  ///< UTC ISO 8601 (store only; empty from the CSV)
+  nlohmann::json params = nlohmann::json::object();   ///< variable -> value
+  nlohmann::json metrics = nlohmann::json::object();  ///< metric -> number or null
+};
+
+/// The evaluations sorted by eval_id, from store.sqlite (exact), or from
+/// evaluations.csv when the store cannot be read (variables: the columns
+/// between `status` and the first column whose name has a '.'). `variables`
+/// gets the variable names in their order.
+std::vector<Evaluation> ReadEvaluations(const std::string& dir,
+                                        std::vector<std::string>* variables);
+
+/// A metric bound of an optimisation (optimize.constraints of the study).
+struct Constraint {
+  std::string metric;
+  bool has_min = false, has_max = false;
+  double min = 0.0, max = 0.0;
+};
+
+/// The constraints of an optimisation run, from the study file named by
+/// summary.json `study_file` (as recorded, i.e. relative to the directory
+/// the run was started from); nullopt when the run is not an optimisation or
+/// the file cannot be read or parsed.
+std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& summary);
+
+/// The violated constraints of a metrics map ("metric = value > max", or
+/// "metric missing"), with the optimiser's tolerance (1e-6 of max(1, |bound|)).
+std::vector<std::string> Violations(const std::vector<Constraint>& constraints,
+                                    const nlohmann::json& metrics);
+
+/// The metrics of a single run directory under the names of the sweep metrics
+/// (engine/sweep.h): from summary.json (stability, sensitivity, voltage,
+/// displacement, bearings) and the tables (current_margin.csv, modes.csv,
+/// campbell.csv). Each value a number, or null when not finite.
+nlohmann::json RunMetrics(const std::string& dir, const nlohmann::json& summary);
+
+/// A number rounded to `digits` significant digits (for compact embedded data).
+double Round(double x, int digits = 6);
+/// A JSON number rounded to 6 significant digits, or null when not finite.
+nlohmann::json JNum(double x);
+
+}  // namespace ambsynth::rundir

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# CTest `report_browser`: generates report.html for the flywheel baseline and a
+# small sweep and a compare.html, then renders all three in headless Chromium
+# (tests/browser/check_reports.mjs): every figure must draw with data and the
+# pages must log no errors. Exit 77 (CTest SKIP_RETURN_CODE) only when
+# chromium, node or the npm dependency (npm ci --prefix tests/browser, done by
+# scripts/setup.sh) is missing; CI installs them, so it runs there.
+#
+#   run_browser_test.sh AMBSYNTH_EXE SOURCE_DIR ARTIFACT_DIR
+# With AMBSYNTH_UPDATE_DOCS=1 the viewport screenshot of the baseline report
+# also replaces docs/report.png (the README's screenshot).
+set -euo pipefail
+exe=$1 src=$2 artifacts=$3
+for tool in /usr/bin/chromium node; do
+  command -v "$tool" >/dev/null 2>&1 || { echo "SKIP: $tool not installed (scripts/setup.sh installs it)"; exit 77; }
+done
+[ -d "$src/tests/browser/node_modules/playwright-core" ] ||
+  { echo "SKIP: playwright-core missing (npm ci --prefix tests/browser)"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$src"
+"$exe" run studies/flywheel_baseline.yaml --out "$work/flywheel_baseline" >/dev/null 2>"$work/log1" || { cat "$work/log1"; exit 1; }
+"$exe" run studies/flywheel_baseline.yaml --set controllers.0.kd=0.0006 --out "$work/flywheel_kd6e-4" >/dev/null 2>"$work/log2" || { cat "$work/log2"; exit 1; }
+"$exe" run tests/engine/data/sweep_small.yaml --out "$work/sweep_small" >/dev/null 2>"$work/log3" || { cat "$work/log3"; exit 1; }
+"$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd6e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
+docs=()
+[ "${AMBSYNTH_UPDATE_DOCS:-0}" = 1 ] && docs=(--docs-shot "$src/docs/report.png")
+node "$src/tests/browser/check_reports.mjs" --artifacts "$artifacts" "${docs[@]}" \
+  "$work/flywheel_baseline/report.html" "$work/sweep_small/report.html" "$work/compare.html"
