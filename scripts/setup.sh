@@ -19,7 +19,7 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev libceres-dev
   # The browser test of the HTML reports (CTest report_browser): headless
   # Chromium driven by the npm package playwright-core (tests/browser).
-  chromium nodejs npm
+  chromium
   # scripts/nightly.sh reads `ambsynth compare --format json` with jq.
   jq
 )
@@ -28,6 +28,12 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js and npm for the browser test: by command, not by package, because a
+# machine may carry another Node.js build (e.g. NodeSource's nodejs, which
+# bundles npm and conflicts with Debian's npm package); Debian's packages only
+# when the commands are missing.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}"
   SUDO=""

@@ -29,7 +29,7 @@
 # harmonic amplitudes of imbalance and runout, the larger of the two bearings
 # and axes). Why voltage and not copper loss: the amplifier's voltage is what
 # decided the seed's controller (sec. 4.3) and what the baseline violates by a
-# factor of 38; copper loss at bias (14 W for both bearings) is modest for a
+# factor of 38; copper loss at bias (28 W for both bearings) is modest for a
 # vacuum flywheel's bearings and is reported for every candidate
 # (actuator.copper_loss_W) so a second study can trade the two (optimize.pareto).
 #
@@ -57,12 +57,16 @@
 #
 # Search: COBYLA (constraints, derivative-free: the spectral abscissa and the
 # voltage peak are non-smooth, so Ipopt with the KS aggregates is the wrong
-# tool for a first search) from the hand-tuned start, at most 120 evaluations,
-# seed 1. One evaluation takes about 4 s on one core (41 closed-loop speeds at
-# 107 modes, 101 disturbance speeds, sensitivity), so the study needs about
-# 8 minutes: well inside a nightly budget. Acceptance (exit code 1 when it
-# fails): a feasible design exists and its peak voltage is below the baseline's
-# 5647 V.
+# tool for a first search) from the hand-tuned start, with an initial step of
+# 5 % of each range, at most 120 evaluations, seed 1. With NLopt's default
+# step (a quarter of the range) COBYLA's first moves left the feasible region
+# for low-voltage, statically unstable or high-sensitivity designs and did not
+# return within 120 evaluations (best feasible 33 V). One evaluation takes
+# about 5 s on one core (41 closed-loop speeds at 107 modes, 101 disturbance
+# speeds, sensitivity), so the study needs about 10-12 minutes: well inside a
+# nightly budget (evaluations of an optimisation run one at a time). Acceptance
+# (exit code 1 when it fails): a feasible design exists and its peak voltage is
+# below the baseline's 5647 V.
 #
 # Run:  ambsynth run studies/flywheel_codesign.yaml --out /tmp/codesign
 # Re-run the optimum alone (e.g. at 160 modes and 81 speeds):
@@ -70,7 +74,43 @@
 #     $(sed 's/^/--set /' /tmp/codesign/best_overrides.txt) \
 #     --set numerics.modes=160 --set analyses.closed_loop.speeds.points=81
 #
-# Results (see "Results" at the end of this file).
+# Results (2026-12-13, this file as committed; 120 evaluations in 11 min 35 s;
+# `summary.json` optimum = evaluation 23; tests/engine/codesign_test.cc reruns
+# the study at a CI resolution twice and gets the same rows):
+#
+#   quantity                          baseline    start (eval 0)  optimum (eval 23)
+#   turns / gap / bias / pole area    140 / 0.508 mm / 3.077 A / 6 cm^2
+#                                                 same            107 / 0.555 mm /
+#                                                                 3.045 A / 5.53 cm^2
+#   Kp / Kd / Kint                    8 / 8e-4 s / 80  same       7.26 / 7.13e-4 s / 72.0
+#   leads                             3 (18, 4, 6)  1: 6 at 2500  1: 3.67 at 2383 rad/s
+#   notch Q                           10          10              10.24
+#   Ki (N/A), Ks (N/m)                156.6, 8.59e5  same         70.1, 3.49e5
+#   peak coil voltage (V)             5647        72.6            21.9 (margin 85 %)
+#   sensitivity peak at 20,000 rpm    1.84        2.24            2.50 (zone A)
+#   displacement / catcher clearance  0.09        0.066           0.090 (zone A)
+#   min damping ratio in band         0.13 %      0.13 %          0.13 % (housing)
+#   load capacity (N), bias flux      992, 0.35 Bsat  same        914, 0.24 Bsat
+#   copper loss at bias, both (W)     27.8        27.8            20.8
+#   peak coil current (A)             -           4.04            3.74
+#
+# What the search did: fewer turns (L from 14.3 to 7.0 mH) with a wider gap
+# lowers the volts per ampere of control current; Ki falls to 70 N/A and Kp
+# barely moves, so the bearing is softer (its stiffness follows Ki Kp); a
+# lower-gain lead keeps enough phase at the rigid-body modes. The active limit
+# is the sensitivity peak (the search's later steps with S = 4-8 were
+# infeasible). Checked at a finer resolution (--single with the optimum, 160
+# modes, 81 closed-loop speeds): stable at every speed, 21.9 V, the same
+# numbers. Without the cascaded notches (every notch off) the same design
+# needs 28.7 V (31 % more: the seed's direction, far less than its 1000 V
+# against 120 V). Read from waterfall.csv at 16,800 rpm (brg_left.x): the
+# notches null the 6X and 11X-13X lines, which without them carry 5.8 of the
+# 28.7 V; the rest is spread over the low orders (1X 2.8-3.0 V, 4X 2.7 V, 2X,
+# 3X, 5X, 8X 1.5-1.8 V each), which the notches leave alone. The seed's loop
+# put far more of its voltage into the notched orders.
+# Caveat, as for the baseline: 6-8 retained modes above the band (2.70 kHz
+# and up, rotor modes without structural damping) are slightly unstable at
+# every speed; the verdict is over the band, as the issue defines it.
 study:
   name: flywheel_codesign
   description: >-

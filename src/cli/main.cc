@@ -37,6 +37,32 @@ std::string ReadFile(const std::string& path) {
 
 void OnSignal(int) { RequestSweepStop(); }
 
+// --set-file FILE: one PATH=VALUE per line (blank lines and lines starting
+// with '#' ignored), e.g. an optimisation's best_overrides.txt. Applied before
+// the --set options, so that those win.
+std::vector<std::string> ReadSetFiles(const std::vector<std::string>& files) {
+  std::vector<std::string> out;
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    if (!in)
+      throw InputError(SourceMark{"<command line>", 0, 0}, "cannot read the --set-file",
+                       "--set-file", f);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      const auto b = line.find_first_not_of(" \t\r");
+      if (b == std::string::npos || line[b] == '#') continue;
+      const auto e = line.find_last_not_of(" \t\r");
+      line = line.substr(b, e - b + 1);
+      if (line.find('=') == std::string::npos || line.front() == '=')
+        throw InputError(SourceMark{f, n, 1}, "expected PATH=VALUE", "--set-file", line);
+      out.push_back(line);
+    }
+  }
+  return out;
+}
+
 ConfigNode LoadTree(const std::string& file, const std::vector<std::string>& sets) {
   ConfigNode root = LoadConfigFile(file);
   for (const auto& s : sets) ApplyOverride(&root, s);
@@ -177,16 +203,22 @@ int main(int argc, char** argv) {
   CLI::App app{"ambsynth: design of flexible rotors on active magnetic bearings"};
   app.require_subcommand(1);
   std::string file, out;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, set_files;
 
   auto* validate = app.add_subcommand("validate", "Check a study without running it");
   validate->add_option("study", file, "Study YAML file")->required();
   validate->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+  validate->add_option("--set-file", set_files,
+                       "Overrides from a file, one PATH=VALUE per line (e.g. best_overrides.txt); "
+                       "applied before --set");
 
   auto* run = app.add_subcommand("run", "Run a study");
   run->add_option("study", file, "Study YAML file")->required();
   run->add_option("--out", out, "Output directory (default results/<study>/<run_id>)");
   run->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+  run->add_option("--set-file", set_files,
+                  "Overrides from a file, one PATH=VALUE per line (e.g. best_overrides.txt); "
+                  "applied before --set");
   int jobs = 1;
   bool resume = false;
   run->add_option("--jobs", jobs, "Parallel evaluations of a sweep")->check(CLI::Range(1, 256));
@@ -216,6 +248,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   exp->add_option("--out", out, "Output directory")->required();
   exp->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
+  exp->add_option("--set-file", set_files,
+                  "Overrides from a file, one PATH=VALUE per line (e.g. best_overrides.txt); "
+                  "applied before --set");
 
   std::string run_dir;
   auto* report = app.add_subcommand(
@@ -239,6 +274,11 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (!set_files.empty()) {
+      std::vector<std::string> all = ReadSetFiles(set_files);
+      all.insert(all.end(), sets.begin(), sets.end());
+      sets = all;
+    }
     if (*validate) return Validate(file, sets);
     if (*run) return Run(file, sets, out, jobs, resume, single);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);

@@ -79,6 +79,32 @@ TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   std::string line;
   std::getline(best, line);
   EXPECT_EQ(line.rfind("model.bearings.brg_left.actuator.turns=", 0), 0u) << line;
+  // The optimum re-run alone (--single --set-file best_overrides.txt) at the
+  // same resolution reproduces its stored metrics exactly.
+  const std::string c = dir.File("c");
+  const auto rc = RunCli("run " + study + " --single --out " + c + " --set-file " + a +
+                         "/best_overrides.txt" + kCiResolution);
+  ASSERT_EQ(rc.exit_code, 0) << rc.err;
+  std::ifstream cin(c + "/summary.json");
+  const nlohmann::json single = nlohmann::json::parse(cin);
+  EXPECT_EQ(single["voltage"]["peak_max_V"].get<double>(), m["voltage.peak_max_V"].get<double>());
+  EXPECT_EQ(single["sensitivity"]["peak_max"].get<double>(),
+            m["sensitivity.peak_max"].get<double>());
+}
+
+TEST(Codesign, SetFileErrorsNameTheFileAndLine) {
+  TempDir dir;
+  const std::string sets = dir.File("bad.sets");
+  std::ofstream(sets) << "# comment\n\ncontrollers.0.kp=7\nthis line has no equals sign\n";
+  const auto r =
+      RunCli("validate " + SourcePath("studies/flywheel_codesign.yaml") + " --set-file " + sets);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(sets + ":4:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("this line has no equals sign"), std::string::npos) << r.err;
+  const auto missing = RunCli("validate " + SourcePath("studies/flywheel_codesign.yaml") +
+                              " --set-file " + dir.File("none.sets"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("none.sets"), std::string::npos) << missing.err;
 }
 
 }  // namespace
