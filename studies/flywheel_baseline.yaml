@@ -75,6 +75,16 @@
 #    (flywheel_baseline_no_notches.yaml): 1757 V peak, 1665 V at 20,000 rpm.
 #    The seed's design stayed within its amplifier's limits; this representative
 #    bearing (14.3 mH coils) with the seed's lead gains does not, by far.
+#    With notches 5647 V, without 1757 V: the opposite of the seed's direction
+#    (its "almost 1000 V" without against 70-120 V with) over the range, though
+#    at 20,000 rpm the notches do lower it (1301 against 1665 V). The 5647 V
+#    peak sits next to an unstable mode above the band (20X at 9600 rpm meets
+#    the 3.20 kHz mode), where no steady state exists. On a loop that is stable where
+#    the runout acts, the seed's direction holds: the co-designed bearing and
+#    controller (studies/flywheel_codesign.yaml, its optimum in
+#    flywheel_codesign_optimum.sets) need 21.9 V with the notches and 28.7 V
+#    without (flywheel_codesign_notches_off.sets), 31 % more; the notched 6X and
+#    11X-13X lines carry 5.8 V of the 28.7 V (that study's header).
 #  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
 #    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
 study:

@@ -102,6 +102,7 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
     const SweepSummary sum = st.sweep.enabled
                                  ? RunSweep(LoadTree(file, sets), file, out, so)
                                  : RunOptimization(LoadTree(file, sets), file, out, so);
+    WriteRunReport(out);  // from the run directory; a failure is a warning
     if (sum.interrupted) {
       spdlog::warn(
           "sweep interrupted: the store holds every finished evaluation; continue with\n  ambsynth "

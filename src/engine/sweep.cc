@@ -21,12 +21,12 @@
 #include <thread>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/engine/optimize.h"
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
 #include "ambsynth/magnetics/bearing.h"
-#include "ambsynth/report/html_report.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
@@ -60,12 +60,7 @@ struct Rng {
 };
 
 std::string Iso(std::chrono::system_clock::time_point t) {
-  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
-  std::tm tm{};
-  gmtime_r(&tt, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
+  return UtcIso(std::chrono::system_clock::to_time_t(t));
 }
 
 std::string Num(double v) { return fmt::format("{:.17g}", v); }
@@ -435,117 +430,13 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
   return out;
 }
 
-std::map<std::string, double> Metrics(const Study& study, const RunResults& res) {
-  std::map<std::string, double> m;
-  if (!res.stability.empty()) {
-    bool stable = true;
-    double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmin = zmin;
-    int above = 0;
-    for (const auto& s : res.stability) {
-      stable = stable && s.stable;
-      zmin = std::min(zmin, s.min_damping_ratio);
-      amax = std::max(amax, s.spectral_abscissa);
-      fmin = std::min(fmin, s.max_stable_freq_hz);
-      above = std::max(above, s.unstable_above_band);
-    }
-    m["stability.stable"] = stable ? 1.0 : 0.0;
-    m["stability.min_damping_ratio"] = zmin;
-    m["stability.spectral_abscissa_max_per_s"] = amax;
-    m["stability.max_stable_freq_hz"] = fmin;
-    m["stability.unstable_above_band_max"] = above;
-    m["closed_loop.states"] = res.closed_loop_states;
-    // Kreisselmeier-Steinhauser smooth aggregates over the in-band modes of
-    // every speed (the closed-loop Campbell points), for gradient-based
-    // optimisers (Ipopt): KS_min(z) = -(1/rho) ln sum exp(-rho z_i), computed
-    // shifted by the true extreme. It lies below the true minimum by at most
-    // ln(N)/rho (N modes): rho = 1000 on damping ratios (N ~ 1000 gives at most
-    // 0.007 below) and rho = 1 s on real parts (at most 7 1/s above the
-    // spectral abscissa).
-    std::vector<double> z, sigma;
-    for (const auto& p : res.closed_campbell.points)
-      for (const auto& md : p.modes) {
-        z.push_back(md.damping_ratio);
-        sigma.push_back(md.lambda.real());
-      }
-    if (!z.empty()) {
-      const auto ks_max = [](const std::vector<double>& v, double rho) {
-        double top = -std::numeric_limits<double>::infinity();
-        for (double x : v) top = std::max(top, rho * x);
-        double sum = 0.0;
-        for (double x : v) sum += std::exp(rho * x - top);
-        return (top + std::log(sum)) / rho;
-      };
-      std::vector<double> neg(z.size());
-      for (size_t i = 0; i < z.size(); ++i) neg[i] = -z[i];
-      m["stability.ks_min_damping_ratio"] = -ks_max(neg, 1000.0);
-      m["stability.ks_abscissa_per_s"] = ks_max(sigma, 1.0);
-    }
-  }
-  if (!res.sensitivity_peaks.empty()) {
-    double p = 0;
-    for (const auto& s : res.sensitivity_peaks) p = std::max(p, s.peak);
-    m["sensitivity.peak_max"] = p;
-  }
-  if (!res.harmonic.voltage.empty()) {
-    double vmax = 0, mmin = std::numeric_limits<double>::infinity(), rmax = 0;
-    for (const auto& v : res.harmonic.voltage) {
-      vmax = std::max(vmax, v.peak);
-      if (std::isfinite(v.margin)) mmin = std::min(mmin, v.margin);
-    }
-    for (const auto& d : res.harmonic.displacement)
-      if (std::isfinite(d.ratio)) rmax = std::max(rmax, d.ratio);
-    m["voltage.peak_max_V"] = vmax;
-    if (std::isfinite(mmin)) m["voltage.margin_min"] = mmin;
-    m["displacement.ratio_max"] = rmax;
-    double imax = 0, imargin = std::numeric_limits<double>::infinity(), fratio = 0;
-    for (const auto& c : res.harmonic.current) {
-      imax = std::max(imax, c.peak_current);
-      if (c.current_limit > 0) imargin = std::min(imargin, c.current_margin);
-      if (c.load_capacity > 0 && std::isfinite(c.load_capacity))
-        fratio = std::max(fratio, c.force_demand / c.load_capacity);
-    }
-    if (!res.harmonic.current.empty()) {
-      m["current.peak_max_A"] = imax;
-      if (std::isfinite(imargin)) m["current.margin_min"] = imargin;
-      m["force.demand_ratio_max"] = fratio;
-    }
-  }
-  if (!study.bearings.empty()) {
-    double cap = std::numeric_limits<double>::infinity(), loss = 0, flux = 0, fsat = 0;
-    bool has_sat = false;
-    for (const auto& b : study.bearings) {
-      const Actuator a(b.actuator);
-      if (std::isfinite(a.LoadCapacity())) cap = std::min(cap, a.LoadCapacity());
-      loss += a.CopperLossAtBias();
-      flux = std::max(flux, a.BiasFlux());
-      if (b.actuator.saturation_flux_density > 0) {
-        has_sat = true;
-        fsat = std::max(fsat, a.BiasFlux() / b.actuator.saturation_flux_density);
-      }
-    }
-    if (std::isfinite(cap)) m["actuator.load_capacity_N"] = cap;
-    m["actuator.copper_loss_W"] = loss;
-    m["actuator.bias_flux_T"] = flux;
-    if (has_sat) m["actuator.bias_flux_ratio"] = fsat;
-    const Actuator a0(study.bearings.front().actuator);
-    m["actuator.ki_N_per_A"] = a0.Ki();
-    m["actuator.ks_N_per_m"] = a0.Ks();
-  }
-  if (!res.modal.empty()) {
-    const auto& modes = res.modal.front().modes;
-    for (size_t k = 0; k < modes.size() && k < 6; ++k)
-      m[fmt::format("modal.f{}_hz", k + 1)] = modes[k].freq_hz;
-  }
-  if (!res.campbell.points.empty()) m["campbell.modes"] = res.campbell.mode_count;
-  return m;
-}
-
 void CheckSweep(const ConfigNode& root, const std::string& study_file) {
   CheckVariables(root, study_file, ParseStudy(root, study_file).sweep.variables, 0, "sweep");
 }
 
 SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
                       const SweepOptions& opt) {
+  const std::string started = UtcNowIso();  // of this run (a resumed one: of the resume)
   const Study base = ParseStudy(root, study_file);
   if (!base.sweep.enabled) throw std::logic_error("RunSweep: the study has no sweep");
   const SweepSpec& spec = base.sweep;
@@ -612,6 +503,14 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   j["study"] = base.name;
   j["run_id"] = run_id;
   j["study_file"] = study_file;
+  {
+    const Provenance prov = CurrentProvenance();
+    j["ambsynth_version"] = prov.version;
+    j["ambsynth_revision"] = prov.revision;
+    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+    j["started"] = started;
+    j["finished"] = UtcNowIso();
+  }
   j["sweep"] = {{"method", spec.method},
                 {"evaluations", sum.total},
                 {"stored", rows.size()},
@@ -623,7 +522,6 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");
-  WriteRunReport(dir);
   return sum;
 }
 
@@ -640,6 +538,7 @@ double ConstraintValue(const MetricBound& b, const std::map<std::string, double>
 
 SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,
                              const std::string& dir, const SweepOptions& opt) {
+  const std::string started = UtcNowIso();  // of this run (a resumed one: of the resume)
   const Study base = ParseStudy(root, study_file);
   if (!base.optimize.enabled)
     throw std::logic_error("RunOptimization: the study has no optimize block");
@@ -821,12 +720,30 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   j["study"] = base.name;
   j["run_id"] = run_id;
   j["study_file"] = study_file;
+  {
+    const Provenance prov = CurrentProvenance();
+    j["ambsynth_version"] = prov.version;
+    j["ambsynth_revision"] = prov.revision;
+    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+    j["started"] = started;
+    j["finished"] = UtcNowIso();
+  }
   j["optimize"] = {{"algorithm", spec.algorithm},
                    {"objective", spec.objective},
                    {"direction", spec.maximize ? "maximize" : "minimize"},
                    {"evaluations", rows.size()},
                    {"message", message},
                    {"complete", !sum.interrupted}};
+  {
+    nlohmann::json cons = nlohmann::json::array();
+    for (const auto& b : spec.constraints) {
+      nlohmann::json c = {{"metric", b.metric}};
+      if (b.has_min) c["min"] = b.min;
+      if (b.has_max) c["max"] = b.max;
+      cons.push_back(c);
+    }
+    j["optimize"]["constraints"] = cons;
+  }
   if (!spec.terms.empty()) {
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : spec.terms)
@@ -919,7 +836,6 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");
-  WriteRunReport(dir);
   return sum;
 }
 

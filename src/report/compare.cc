@@ -125,7 +125,7 @@ Candidate Load(const std::string& spec) {
       if (eq == std::string::npos) continue;
       c.parameters[text.substr(0, eq)] = OverrideValue(text.substr(eq + 1));
     }
-  c.metrics = rundir::RunMetrics(dir, s);
+  c.metrics = rundir::RunMetrics(dir);
   c.curves = true;
   return c;
 }

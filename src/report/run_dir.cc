@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
@@ -249,9 +248,25 @@ std::vector<Evaluation> ReadEvaluations(const std::string& dir,
 }
 
 std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& summary) {
-  if (!summary.contains("optimize") || !summary.contains("study_file") ||
-      !summary["study_file"].is_string())
-    return std::nullopt;
+  if (!summary.contains("optimize")) return std::nullopt;
+  // Recorded by the run (engine/sweep.cc): the run directory alone suffices.
+  if (summary["optimize"].contains("constraints") &&
+      summary["optimize"]["constraints"].is_array()) {
+    std::vector<Constraint> out;
+    for (const auto& c : summary["optimize"]["constraints"]) {
+      Constraint k;
+      k.metric = c.value("metric", "");
+      k.has_min = c.contains("min") && c["min"].is_number();
+      k.has_max = c.contains("max") && c["max"].is_number();
+      if (k.has_min) k.min = c["min"].get<double>();
+      if (k.has_max) k.max = c["max"].get<double>();
+      out.push_back(k);
+    }
+    return out;
+  }
+  // Older run directories: from the study file (relative to the directory the
+  // run was started from).
+  if (!summary.contains("study_file") || !summary["study_file"].is_string()) return std::nullopt;
   const std::string file = summary["study_file"].get<std::string>();
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) return std::nullopt;
@@ -283,105 +298,7 @@ std::vector<std::string> Violations(const std::vector<Constraint>& constraints,
   return out;
 }
 
-nlohmann::json RunMetrics(const std::string& dir, const nlohmann::json& summary) {
-  std::map<std::string, double> m;
-  if (summary.contains("stability")) {
-    const auto& s = summary["stability"];
-    m["stability.stable"] = JsonDouble(s, "stable");
-    m["stability.min_damping_ratio"] = JsonDouble(s, "min_damping_ratio");
-    m["stability.spectral_abscissa_max_per_s"] = JsonDouble(s, "spectral_abscissa_max_per_s");
-    m["stability.max_stable_freq_hz"] = JsonDouble(s, "max_stable_freq_hz");
-    m["stability.unstable_above_band_max"] = JsonDouble(s, "unstable_above_band_max");
-    if (summary.contains("closed_loop"))
-      m["closed_loop.states"] = JsonDouble(summary["closed_loop"], "states");
-  }
-  // Kreisselmeier-Steinhauser aggregates over the closed-loop Campbell points,
-  // as engine/sweep.cc Metrics (rho = 1000 on damping ratios, 1 s on real parts).
-  if (summary.contains("stability") && Has(dir, "campbell.csv")) {
-    const CsvTable t = ReadCsv(dir, "campbell.csv");
-    const int loop = t.Col("loop"), zc = t.Col("damping_ratio"), rc = t.Col("real_per_s");
-    std::vector<double> negz, sigma;
-    for (size_t r = 0; r < t.rows.size(); ++r)
-      if (t.Str(r, loop) == "closed") {
-        negz.push_back(-t.Num(r, zc));
-        sigma.push_back(t.Num(r, rc));
-      }
-    const auto ks_max = [](const std::vector<double>& v, double rho) {
-      double top = -std::numeric_limits<double>::infinity();
-      for (double x : v) top = std::max(top, rho * x);
-      double sum = 0.0;
-      for (double x : v) sum += std::exp(rho * x - top);
-      return (top + std::log(sum)) / rho;
-    };
-    if (!negz.empty()) {
-      m["stability.ks_min_damping_ratio"] = -ks_max(negz, 1000.0);
-      m["stability.ks_abscissa_per_s"] = ks_max(sigma, 1.0);
-    }
-  }
-  if (summary.contains("sensitivity"))
-    m["sensitivity.peak_max"] = JsonDouble(summary["sensitivity"], "peak_max");
-  if (summary.contains("voltage")) {
-    m["voltage.peak_max_V"] = JsonDouble(summary["voltage"], "peak_max_V");
-    m["voltage.margin_min"] = JsonDouble(summary["voltage"], "margin_min");
-  }
-  if (summary.contains("displacement"))
-    m["displacement.ratio_max"] = JsonDouble(summary["displacement"], "ratio_max");
-  if (Has(dir, "current_margin.csv")) {
-    const CsvTable t = ReadCsv(dir, "current_margin.csv");
-    const int pc = t.Col("peak_current_A"), lc = t.Col("limit_A"), mc = t.Col("margin"),
-              fc = t.Col("force_demand_N"), cc = t.Col("load_capacity_N");
-    double imax = 0, imargin = std::numeric_limits<double>::infinity(), fratio = 0;
-    for (size_t r = 0; r < t.rows.size(); ++r) {
-      imax = std::max(imax, t.Num(r, pc));
-      if (t.Num(r, lc) > 0) imargin = std::min(imargin, t.Num(r, mc));
-      const double cap = t.Num(r, cc);
-      if (cap > 0 && std::isfinite(cap)) fratio = std::max(fratio, t.Num(r, fc) / cap);
-    }
-    if (!t.rows.empty()) {
-      m["current.peak_max_A"] = imax;
-      m["current.margin_min"] = imargin;
-      m["force.demand_ratio_max"] = fratio;
-    }
-  }
-  if (summary.contains("bearings") && summary["bearings"].is_object() &&
-      !summary["bearings"].empty()) {
-    double cap = std::numeric_limits<double>::infinity(), loss = 0, flux = 0;
-    for (const auto& [name, b] : summary["bearings"].items()) {
-      const double c = JsonDouble(b, "load_capacity_N");
-      if (std::isfinite(c)) cap = std::min(cap, c);
-      loss += JsonDouble(b, "copper_loss_W");
-      flux = std::max(flux, JsonDouble(b, "bias_flux_T"));
-    }
-    m["actuator.load_capacity_N"] = cap;
-    m["actuator.copper_loss_W"] = loss;
-    m["actuator.bias_flux_T"] = flux;
-    // The sweep metric takes the study's first bearing; summary.json keeps
-    // bearings by name, so this is the first by name.
-    const auto& first = summary["bearings"].begin().value();
-    m["actuator.ki_N_per_A"] = JsonDouble(first, "ki_N_per_A");
-    m["actuator.ks_N_per_m"] = JsonDouble(first, "ks_N_per_m");
-  }
-  if (Has(dir, "modes.csv")) {
-    const CsvTable t = ReadCsv(dir, "modes.csv");
-    const int sc = t.Col("speed_rpm"), fc = t.Col("freq_hz");
-    for (size_t r = 0, k = 0; r < t.rows.size() && k < 6; ++r) {
-      if (t.Str(r, sc) != t.Str(0, sc)) break;
-      m[fmt::format("modal.f{}_hz", ++k)] = t.Num(r, fc);
-    }
-  }
-  if (Has(dir, "campbell.csv")) {
-    const CsvTable t = ReadCsv(dir, "campbell.csv");
-    const int loop = t.Col("loop"), mc = t.Col("mode");
-    std::set<std::string> ids;
-    for (size_t r = 0; r < t.rows.size(); ++r)
-      if (t.Str(r, loop) == "open") ids.insert(t.Str(r, mc));
-    if (!ids.empty()) m["campbell.modes"] = static_cast<double>(ids.size());
-  }
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [k, v] : m)
-    j[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  return j;
-}
+nlohmann::json RunMetrics(const std::string& dir) { return ReadJson(dir, "metrics.json"); }
 
 double Round(double x, int digits) {
   if (!std::isfinite(x) || x == 0.0) return x;

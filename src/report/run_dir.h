@@ -59,10 +59,11 @@ struct Constraint {
   double min = 0.0, max = 0.0;
 };
 
-/// The constraints of an optimisation run, from the study file named by
-/// summary.json `study_file` (as recorded, i.e. relative to the directory
-/// the run was started from); nullopt when the run is not an optimisation or
-/// the file cannot be read or parsed.
+/// The constraints of an optimisation run, from summary.json
+/// `optimize.constraints` (or, in run directories written before it was
+/// recorded, from the study file named by `study_file`, relative to the
+/// directory the run was started from); nullopt when the run is not an
+/// optimisation or they cannot be read.
 std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& summary);
 
 /// The violated constraints of a metrics map ("metric = value > max", or
@@ -70,11 +71,10 @@ std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& sum
 std::vector<std::string> Violations(const std::vector<Constraint>& constraints,
                                     const nlohmann::json& metrics);
 
-/// The metrics of a single run directory under the names of the sweep metrics
-/// (engine/sweep.h): from summary.json (stability, sensitivity, voltage,
-/// displacement, bearings) and the tables (current_margin.csv, modes.csv,
-/// campbell.csv). Each value a number, or null when not finite.
-nlohmann::json RunMetrics(const std::string& dir, const nlohmann::json& summary);
+/// The metrics of a single run directory (its metrics.json, written by the
+/// run with study/metrics.h: the names sweeps and optimisations store). Each
+/// value a number, or null when not finite. InputError when missing.
+nlohmann::json RunMetrics(const std::string& dir);
 
 /// A number rounded to `digits` significant digits (for compact embedded data).
 double Round(double x, int digits = 6);

@@ -12,11 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/report/actuator_report.h"
 #include "ambsynth/report/html_report.h"
 #include "ambsynth/report/tables.h"
-#include "ambsynth/version.h"
+#include "ambsynth/study/metrics.h"
 
 namespace ambsynth {
 
@@ -40,24 +41,7 @@ std::string MakeRunId(const std::string& config_hash) {
   return fmt::format("{}-{}", buf, config_hash.substr(0, 8));
 }
 
-std::string UtcNowIso() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 namespace {
-
-std::string IsoOf(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // The controller chains per bearing axis (study.controllers[j] is bearing j/2,
 // axis x for even j), in the units of the report.
@@ -110,12 +94,6 @@ nlohmann::json ControllersJson(const Study& study) {
     out.push_back(jc);
   }
   return out;
-}
-
-std::string Hostname() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
-  return buf;
 }
 
 }  // namespace
@@ -180,16 +158,16 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     j["study_file"] = info.study_file;
     j["config_hash"] = info.config_hash;
     j["overrides"] = info.overrides;
-    j["ambsynth_version"] = kVersion;
-    j["ambsynth_revision"] = kGitRevision;
+    const Provenance prov = CurrentProvenance();
+    j["ambsynth_version"] = prov.version;
+    j["ambsynth_revision"] = prov.revision;
     const std::string finished = UtcNowIso();
     j["started"] =
         !info.started.empty()
             ? info.started
-            : IsoOf(std::time(nullptr) - static_cast<std::time_t>(std::ceil(res.seconds)));
+            : UtcIso(std::time(nullptr) - static_cast<std::time_t>(std::ceil(res.seconds)));
     j["finished"] = finished;
-    j["machine"] = {{"hostname", Hostname()},
-                    {"cores", static_cast<int>(std::thread::hardware_concurrency())}};
+    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
     if (!study.controllers.empty()) j["controllers"] = ControllersJson(study);
     nlohmann::json bodies = nlohmann::json::array();
     for (size_t b = 0; b < model.spec().bodies.size(); ++b) {
@@ -301,6 +279,12 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     j["warnings"] = res.warnings;
     j["elapsed_s"] = res.seconds;
     std::ofstream((stage / "summary.json").string()) << j.dump(2) << '\n';
+    // The run's metrics under the names objectives, constraints and
+    // comparisons use (study/metrics.h); null when not finite.
+    nlohmann::json jm = nlohmann::json::object();
+    for (const auto& [name, value] : Metrics(study, res))
+      jm[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+    std::ofstream((stage / "metrics.json").string()) << jm.dump(2) << '\n';
     // Last, from the files above alone; a failure is a warning, the tables stay.
     WriteRunReport(stage_dir);
   });

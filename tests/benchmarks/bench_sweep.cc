@@ -9,7 +9,8 @@
 //    candidates (structure reused, basis rebuilt), each with the cache against
 //    without (`ratio_cached_to_rebuilt`). The cache saves the model assembly and
 //    the basis; the per-speed eigen-analysis, which depends on the controller,
-//    dominates an evaluation, so the ratio falls with fewer speeds per candidate.
+//    dominates an evaluation, so the ratio falls with fewer speeds per candidate;
+//  - --jobs 2 against --jobs 1 on that same flywheel sweep.
 //
 //   build/tests/bench_sweep --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -77,6 +78,20 @@ void CacheRatio(benchmark::State& state, const std::vector<std::string>& sets) {
 
 void BM_Cache_ControllerOnly8(benchmark::State& state) { CacheRatio(state, {}); }
 BENCHMARK(BM_Cache_ControllerOnly8)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// --jobs 2 against --jobs 1 on the same flywheel sweep as the cache ratio.
+void BM_Flywheel8_Jobs2_vs_Jobs1(benchmark::State& state) {
+  const std::string file = "tests/engine/data/cache_flywheel.yaml";
+  double one = 0, two = 0;
+  for (auto _ : state) {
+    one += RunOnce(1, file);
+    two += RunOnce(2, file);
+  }
+  state.counters["jobs1_s"] = one / static_cast<double>(state.iterations());
+  state.counters["jobs2_s"] = two / static_cast<double>(state.iterations());
+  state.counters["ratio_jobs2_to_jobs1"] = two / one;
+}
+BENCHMARK(BM_Flywheel8_Jobs2_vs_Jobs1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_Cache_Kp8(benchmark::State& state) {
   CacheRatio(state, {"sweep.variables.0.path=controllers.0.kp", "sweep.variables.0.from=6",

@@ -19,22 +19,8 @@
 // change Ki, Ks, L, R). Evaluation ids are the DOE order, 0-based: grid points
 // vary the last variable fastest.
 //
-// Metrics (named scalars; absent when the analysis did not run):
-//   stability.stable (1/0), stability.min_damping_ratio,
-//   stability.spectral_abscissa_max_per_s, stability.max_stable_freq_hz,
-//   stability.unstable_above_band_max, closed_loop.states,
-//   stability.ks_min_damping_ratio and stability.ks_abscissa_per_s (smooth
-//   Kreisselmeier-Steinhauser aggregates over all in-band modes and speeds, for
-//   Ipopt; the plain min/max are non-smooth where the extreme mode changes, so
-//   derivative-free optimisers should use those, gradient-based ones these),
-//   sensitivity.peak_max, voltage.peak_max_V, voltage.margin_min,
-//   current.peak_max_A, current.margin_min, force.demand_ratio_max (peak
-//   force demand over load capacity), displacement.ratio_max,
-//   actuator.load_capacity_N (smallest over bearings), actuator.copper_loss_W
-//   (sum), actuator.bias_flux_T (largest), actuator.bias_flux_ratio (largest
-//   B0/Bsat), actuator.ki_N_per_A
-//   and actuator.ks_N_per_m (first bearing), modal.f1_hz ... modal.f6_hz (first
-//   modal speed), campbell.modes.
+// Metrics: the named scalars of study/metrics.h (objectives and constraints
+// name them).
 //
 // Store: `DIR/store.sqlite` (WAL), table `evaluations` with one row per
 // evaluation: run_id, eval_id, params (JSON), metrics (JSON), status (ok |
@@ -53,6 +39,7 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/study/metrics.h"
 #include "ambsynth/study/sweep_config.h"
 
 namespace ambsynth {
@@ -62,9 +49,6 @@ struct RunResults;
 
 /// The candidates in evaluation order: each a value per variable.
 std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec);
-
-/// Named metrics of one evaluation.
-std::map<std::string, double> Metrics(const Study& study, const RunResults& results);
 
 struct SweepOptions {
   int jobs = 1;

@@ -2,13 +2,13 @@
 // directories alone (report/html_report.h reads the same files).
 //
 // A candidate is `RUN_DIR` (a single run: parameters are its `--set`
-// overrides, metrics are built from summary.json and the tables under the
-// sweep metric names of engine/sweep.h; an optimisation run directory stands
+// overrides, metrics its metrics.json, the names of study/metrics.h that
+// sweeps store too; an optimisation run directory stands
 // for its optimum) or `RUN_DIR:EVAL_ID` (one evaluation of a sweep or an
 // optimisation: parameters and metrics from store.sqlite / evaluations.csv;
 // no curves). Violations are the constraint violations of an optimisation's
-// evaluation (the constraints of the study file named by summary.json
-// `study_file`; empty when there are none or the file cannot be read) and a
+// evaluation (summary.json `optimize.constraints`; empty when there are
+// none) and a
 // failed evaluation.
 //
 // JSON (--format json), stable for scripts:

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/core/provenance.h"  // UtcNowIso
 #include "ambsynth/study/runner.h"
 
 namespace ambsynth {
@@ -20,9 +21,6 @@ struct RunOutputInfo {
   /// analyses' start estimated from their wall time.
   std::string started;
 };
-
-/// The current UTC time as ISO 8601 ("YYYY-MM-DDTHH:MM:SSZ").
-std::string UtcNowIso();
 
 /// A run id "YYYYMMDDTHHMMSSZ-xxxxxxxx" from the current UTC time and a hash.
 std::string MakeRunId(const std::string& config_hash);
