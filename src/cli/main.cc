@@ -84,11 +84,12 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
 int Run(const std::string& file, const std::vector<std::string>& sets, std::string out, int jobs,
         bool resume, bool single) {
   Study st = LoadStudy(file, sets);
-  if (single) {  // --single: the base design's analyses, ignoring sweep/optimize
+  if (single) {  // --single: the base design's analyses, ignoring sweep/optimize/fit
     st.sweep.enabled = false;
     st.optimize.enabled = false;
+    st.fit.enabled = false;
   }
-  if (st.sweep.enabled || st.optimize.enabled) {
+  if (st.sweep.enabled || st.optimize.enabled || st.fit.enabled) {
     if (out.empty()) {
       std::string hash_input = ReadFile(file);
       for (const auto& s : sets) hash_input += "\n--set " + s;
@@ -99,9 +100,10 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
     SweepOptions so;
     so.jobs = jobs;
     so.resume = resume;
-    const SweepSummary sum = st.sweep.enabled
-                                 ? RunSweep(LoadTree(file, sets), file, out, so)
-                                 : RunOptimization(LoadTree(file, sets), file, out, so);
+    const SweepSummary sum = st.sweep.enabled ? RunSweep(LoadTree(file, sets), file, out, so)
+                             : st.optimize.enabled
+                                 ? RunOptimization(LoadTree(file, sets), file, out, so)
+                                 : RunFit(LoadTree(file, sets), file, out, so);
     WriteRunReport(out);  // from the run directory; a failure is a warning
     if (sum.interrupted) {
       spdlog::warn(
@@ -122,7 +124,7 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   }
   if (resume)
     throw InputError(SourceMark{"<command line>", 0, 0},
-                     "--resume needs a study with a sweep or an optimize block", "--resume");
+                     "--resume needs a study with a sweep, optimize or fit block", "--resume");
   std::string hash_input = ReadFile(file);
   for (const auto& s : sets) hash_input += "\n--set " + s;
   RunOutputInfo info;

@@ -23,6 +23,7 @@
 #include "ambsynth/core/errors.h"
 #include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
+#include "ambsynth/engine/fit.h"
 #include "ambsynth/engine/optimize.h"
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
@@ -306,6 +307,7 @@ std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string
     Study st = ParseStudy(tree, study_file);
     st.sweep.enabled = false;
     st.optimize.enabled = false;
+    st.fit.enabled = false;
     const RunResults res = RunAnalyses(st, cache);
     metrics = Metrics(st, res);
     nlohmann::json mj = nlohmann::json::object();
@@ -527,6 +529,106 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
 
 namespace {
 
+// Evaluations of a sequential search (optimisation, fit) with the store:
+// evaluation ids in call order; a stored row with the same id and parameters
+// is replayed instead of evaluated (so --resume continues a deterministic
+// search); a point seen before in this run is not evaluated again and takes no
+// new id (the map fills in evaluation order, so a resumed run makes the same
+// choices). Integer variables are rounded before anything else.
+class SequentialEvaluator {
+ public:
+  SequentialEvaluator(const ConfigNode& root, const std::string& study_file,
+                      const std::vector<SweepVariable>& vars, Store* store,
+                      const std::string& run_id, bool use_cache, Progress* progress,
+                      SweepSummary* sum)
+      : root_(root),
+        study_file_(study_file),
+        vars_(vars),
+        store_(store),
+        run_id_(run_id),
+        cache_(use_cache ? std::make_unique<AnalysisCache>() : nullptr),
+        progress_(progress),
+        sum_(sum) {
+    for (auto& r : store->Rows(run_id)) stored_[r.eval_id] = r;
+  }
+  size_t stored() const { return stored_.size(); }
+
+  /// Metrics of x (empty when the evaluation failed); `ok` set accordingly.
+  /// Throws std::runtime_error("stopped") after a stop request.
+  const std::map<std::string, double>& operator()(const std::vector<double>& x_raw, bool* ok) {
+    if (!(x_raw == memo_x_)) Eval(x_raw);
+    *ok = memo_ok_;
+    return memo_m_;
+  }
+  void Forget() { memo_x_.clear(); }  // the next call looks x up again
+
+ private:
+  void Eval(const std::vector<double>& x_raw) {
+    std::vector<double> x = x_raw;
+    for (size_t v = 0; v < x.size(); ++v)
+      if (vars_[v].integer) x[v] = std::round(x[v]);
+    nlohmann::json params = nlohmann::json::object();
+    for (size_t v = 0; v < vars_.size(); ++v) params[vars_[v].name] = x[v];
+    const std::string key = params.dump();
+    memo_x_ = x_raw;
+    if (auto s = seen_.find(key); s != seen_.end()) {
+      memo_ok_ = s->second.first;
+      memo_m_ = s->second.second;
+      return;
+    }
+    const int id = next_id_++;
+    memo_m_.clear();
+    auto it = stored_.find(id);
+    if (it != stored_.end() && it->second.params == key) {  // replay
+      memo_ok_ = it->second.status == "ok";
+      const nlohmann::json stored_metrics = nlohmann::json::parse(it->second.metrics);
+      for (const auto& [k, v] : stored_metrics.items())
+        if (!v.is_null()) memo_m_[k] = v.get<double>();
+      ++sum_->skipped;
+    } else {
+      if (g_stop.load()) throw std::runtime_error("stopped");
+      Store::Row row;
+      row.eval_id = id;
+      row.worker = 0;
+      memo_m_ = Evaluate(root_, study_file_, vars_, x, false, cache_.get(), &row);
+      memo_ok_ = row.status == "ok";
+      ++(memo_ok_ ? sum_->ok : sum_->failed);
+      store_->Insert(run_id_, row);
+      progress_->Done(!memo_ok_);
+    }
+    seen_[key] = {memo_ok_, memo_m_};
+  }
+
+  const ConfigNode& root_;
+  const std::string& study_file_;
+  const std::vector<SweepVariable>& vars_;
+  Store* store_;
+  const std::string run_id_;
+  std::unique_ptr<AnalysisCache> cache_;
+  Progress* progress_;
+  SweepSummary* sum_;
+  std::map<int, Store::Row> stored_;
+  std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen_;
+  int next_id_ = 0;
+  std::vector<double> memo_x_;
+  std::map<std::string, double> memo_m_;
+  bool memo_ok_ = false;
+};
+
+// The optimum as --set overrides of the study (one PATH=VALUE per line), so
+// that `ambsynth run STUDY --single --set-file best_overrides.txt` re-runs the
+// design alone (at other resolutions with more --set).
+void WriteBestOverrides(const std::string& dir, const std::vector<SweepVariable>& vars,
+                        const nlohmann::json& params) {
+  const fs::path tmp = fs::path(dir) / ".best_overrides.txt.tmp";
+  {
+    std::ofstream f(tmp);
+    for (const auto& v : vars)
+      for (const auto& path : v.paths) f << path << "=" << Num(params.value(v.name, 0.0)) << "\n";
+  }
+  fs::rename(tmp, fs::path(dir) / "best_overrides.txt");
+}
+
 double ConstraintValue(const MetricBound& b, const std::map<std::string, double>& m, bool lower) {
   auto it = m.find(b.metric);
   if (it == m.end() || !std::isfinite(it->second)) return 1.0;  // missing: violated
@@ -547,64 +649,21 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   RefuseExistingRun(dir, opt.resume);
   Store store((fs::path(dir) / "store.sqlite").string());
   const std::string run_id = OpenRun(&store, dir, base.name, study_file);
-  std::map<int, Store::Row> stored;
-  for (auto& r : store.Rows(run_id)) stored[r.eval_id] = r;
-  const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
   // Stages: one optimisation, or one per epsilon of the Pareto sweep.
   std::vector<double> epsilons;
   if (spec.pareto.enabled) epsilons = spec.pareto.values;
   const size_t stages = std::max<size_t>(1, epsilons.size());
+  SweepSummary sum;
   // At most max_evaluations per stage (an optimiser may stop earlier; replayed
   // rows do not count).
   Progress progress(fmt::format("optimize '{}'", base.name),
                     std::max(0, static_cast<int>(stages) * spec.max_evaluations -
-                                    static_cast<int>(stored.size())),
+                                    static_cast<int>(store.Rows(run_id).size())),
                     stderr, isatty(fileno(stderr)) != 0);
-  SweepSummary sum;
-  int next_id = 0;
-  std::vector<double> memo_x;
-  std::map<std::string, double> memo_m;
+  SequentialEvaluator evaluate(root, study_file, spec.variables, &store, run_id, opt.cache,
+                               &progress, &sum);
   bool memo_ok = false;
-  // A point evaluated before in this run (another stage's start, an optimiser
-  // revisiting a vertex) is not evaluated again and takes no new id; the map is
-  // filled in evaluation order, so a resumed run makes the same choices.
-  std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen;
-  auto evaluate = [&](const std::vector<double>& x_raw) {
-    if (x_raw == memo_x) return;
-    std::vector<double> x = x_raw;  // the design: integer variables rounded
-    for (size_t v = 0; v < x.size(); ++v)
-      if (spec.variables[v].integer) x[v] = std::round(x[v]);
-    nlohmann::json params = nlohmann::json::object();
-    for (size_t v = 0; v < spec.variables.size(); ++v) params[spec.variables[v].name] = x[v];
-    memo_x = x_raw;
-    if (auto s = seen.find(params.dump()); s != seen.end()) {
-      memo_ok = s->second.first;
-      memo_m = s->second.second;
-      return;
-    }
-    const int id = next_id++;
-    memo_m.clear();
-    auto it = stored.find(id);
-    if (it != stored.end() && it->second.params == params.dump()) {  // replay
-      memo_ok = it->second.status == "ok";
-      const nlohmann::json stored_metrics = nlohmann::json::parse(it->second.metrics);
-      for (const auto& [k, v] : stored_metrics.items())
-        if (!v.is_null()) memo_m[k] = v.get<double>();
-      ++sum.skipped;
-      seen[params.dump()] = {memo_ok, memo_m};
-      return;
-    }
-    if (g_stop.load()) throw std::runtime_error("stopped");
-    Store::Row row;
-    row.eval_id = id;
-    row.worker = 0;
-    memo_m = Evaluate(root, study_file, spec.variables, x, false, cache.get(), &row);
-    memo_ok = row.status == "ok";
-    ++(memo_ok ? sum.ok : sum.failed);
-    store.Insert(run_id, row);
-    progress.Done(!memo_ok);
-    seen[params.dump()] = {memo_ok, memo_m};
-  };
+  const std::map<std::string, double>* memo = nullptr;
   // The objective of a metrics map (a metric, or the weighted sum), NaN when missing.
   const auto objective_of = [&](const std::map<std::string, double>& m) {
     if (spec.terms.empty()) {
@@ -650,8 +709,8 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       prob.x0.push_back(v.values[2]);
     }
     prob.objective = [&](const std::vector<double>& x) {
-      evaluate(x);
-      const double f = objective_of(memo_m);
+      memo = &evaluate(x, &memo_ok);
+      const double f = objective_of(*memo);
       if (!memo_ok || !std::isfinite(f)) return 1e30;
       return spec.maximize ? -f : f;
     };
@@ -659,11 +718,11 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       for (bool lower : {true, false}) {
         if ((lower && !b.has_min) || (!lower && !b.has_max)) continue;
         prob.constraints.push_back([&, b, lower](const std::vector<double>& x) {
-          evaluate(x);
-          return memo_ok ? ConstraintValue(b, memo_m, lower) : 1.0;
+          memo = &evaluate(x, &memo_ok);
+          return memo_ok ? ConstraintValue(b, *memo, lower) : 1.0;
         });
       }
-    memo_x.clear();  // a new stage starts from x0 (found in `seen`, not evaluated again)
+    evaluate.Forget();  // a new stage starts from x0 (seen before: not evaluated again)
     try {
       message = Optimize(prob, oo).message;
     } catch (const std::runtime_error& e) {
@@ -751,19 +810,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     j["optimize"]["terms"] = terms;
   }
   j["optimum"] = describe(best);
-  if (best) {
-    // The optimum as --set overrides of the study (one PATH=VALUE per line), so
-    // that `ambsynth run STUDY --single $(sed 's/^/--set /' best_overrides.txt)`
-    // re-runs the design alone (at other resolutions with more --set).
-    const nlohmann::json params = nlohmann::json::parse(best->row->params);
-    const fs::path tmp = fs::path(dir) / ".best_overrides.txt.tmp";
-    {
-      std::ofstream f(tmp);
-      for (const auto& v : spec.variables)
-        for (const auto& path : v.paths) f << path << "=" << Num(params.value(v.name, 0.0)) << "\n";
-    }
-    fs::rename(tmp, fs::path(dir) / "best_overrides.txt");
-  }
+  if (best) WriteBestOverrides(dir, spec.variables, nlohmann::json::parse(best->row->params));
   if (spec.pareto.enabled) {
     // pareto.csv: per epsilon the best feasible design with metric <= epsilon;
     // `dominated` marks a point another epsilon's point beats in both metrics.
@@ -833,6 +880,111 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     sum.acceptance_message = fmt::format("{}", fmt::join(failures, "; "));
     j["acceptance"] = {{"passed", failures.empty()}, {"failures", failures}};
   }
+  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
+  std::ofstream(js_tmp) << j.dump(2) << '\n';
+  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  return sum;
+}
+
+SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const std::string& dir,
+                    const SweepOptions& opt) {
+  const std::string started = UtcNowIso();
+  const Study base = ParseStudy(root, study_file);
+  if (!base.fit.enabled) throw std::logic_error("RunFit: the study has no fit block");
+  const FitSpec& spec = base.fit;
+  CheckVariables(root, study_file, spec.variables, 2, "fit");
+  RefuseExistingRun(dir, opt.resume);
+  Store store((fs::path(dir) / "store.sqlite").string());
+  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
+  SweepSummary sum;
+  // Each iteration evaluates the model at the point and 2 per variable
+  // (central differences): the progress total is an estimate.
+  Progress progress(fmt::format("fit '{}'", base.name),
+                    spec.max_iterations * (1 + 2 * static_cast<int>(spec.variables.size())), stderr,
+                    isatty(fileno(stderr)) != 0);
+  SequentialEvaluator evaluate(root, study_file, spec.variables, &store, run_id, opt.cache,
+                               &progress, &sum);
+  FitProblem fp;
+  for (const auto& v : spec.variables) {
+    fp.lower.push_back(v.values[0]);
+    fp.upper.push_back(v.values[1]);
+    fp.p0.push_back(v.values[2]);
+  }
+  for (const auto& d : spec.data) {
+    fp.measured.push_back(d.value);
+    fp.scale.push_back(d.scale);
+  }
+  fp.huber = spec.huber;
+  fp.model = [&](const std::vector<double>& p) {
+    bool ok = false;
+    const auto& m = evaluate(p, &ok);
+    if (!ok) throw std::runtime_error("the evaluation failed");
+    std::vector<double> out;
+    for (const auto& d : spec.data) {
+      auto it = m.find(d.metric);
+      if (it == m.end() || !std::isfinite(it->second))
+        throw std::runtime_error(fmt::format("metric '{}' missing", d.metric));
+      out.push_back(it->second);
+    }
+    return out;
+  };
+  openblas_set_num_threads(1);
+  spdlog::info("fit '{}': {} variable(s) to {} value(s) of {}", base.name, spec.variables.size(),
+               spec.data.size(), spec.data_file);
+  FitResult fr;
+  try {
+    fr = Fit(fp, spec.max_iterations);
+  } catch (const std::runtime_error& e) {
+    if (!g_stop.load()) throw;
+    sum.interrupted = true;
+  }
+  progress.Finish();
+  const auto rows = WriteTables(store, run_id, spec.variables, dir);
+  sum.total = static_cast<int>(rows.size());
+  nlohmann::json j;
+  j["study"] = base.name;
+  j["run_id"] = run_id;
+  j["study_file"] = study_file;
+  {
+    const Provenance prov = CurrentProvenance();
+    j["ambsynth_version"] = prov.version;
+    j["ambsynth_revision"] = prov.revision;
+    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+    j["started"] = started;
+    j["finished"] = UtcNowIso();
+  }
+  nlohmann::json fj = {
+      {"data_file", spec.data_file}, {"evaluations", rows.size()}, {"complete", !sum.interrupted}};
+  if (!sum.interrupted) {
+    nlohmann::json params = nlohmann::json::object();
+    for (size_t v = 0; v < spec.variables.size(); ++v) {
+      double x = fr.p[v];
+      if (spec.variables[v].integer) x = std::round(x);
+      params[spec.variables[v].name] = x;
+    }
+    // The model at the fitted point (an evaluation the fit made; no new one).
+    bool ok = false;
+    const auto m = evaluate(fr.p, &ok);
+    nlohmann::json res = nlohmann::json::array();
+    for (size_t k = 0; k < spec.data.size(); ++k) {
+      const auto& d = spec.data[k];
+      auto it = m.find(d.metric);
+      const double model = ok && it != m.end() ? it->second : std::nan("");
+      res.push_back({{"metric", d.metric},
+                     {"measured", d.value},
+                     {"model", std::isfinite(model) ? nlohmann::json(model) : nlohmann::json()},
+                     {"residual", k < fr.residuals.size() ? fr.residuals[k] : std::nan("")}});
+    }
+    fj["parameters"] = params;
+    fj["residuals"] = res;
+    fj["cost"] = fr.cost;
+    fj["iterations"] = fr.iterations;
+    fj["converged"] = fr.converged;
+    fj["message"] = fr.message;
+    fj["huber"] = spec.huber;
+    WriteBestOverrides(dir, spec.variables, params);
+  }
+  j["fit"] = fj;
   const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
   std::ofstream(js_tmp) << j.dump(2) << '\n';
   fs::rename(js_tmp, fs::path(dir) / "summary.json");

@@ -823,7 +823,32 @@ std::string BuildRunReportHtml(const std::string& dir) {
       h += "<p class=\"note\">Pareto front (epsilon-constraint): the best feasible objective per "
            "bound on the Pareto metric; hollow markers are dominated.</p>\n" +
            plot("plot-pareto");
-    sections.push_back({"sec-sweep", s.contains("optimize") ? "Optimisation" : "Sweep", h});
+    if (s.contains("fit") && s["fit"].contains("parameters")) {
+      // Model updating: the fitted parameters and each datum against the model.
+      const json& f = s["fit"];
+      std::string t = "<table>\n";
+      for (const auto& [name, value] : f["parameters"].items())
+        t += Row(HtmlEscape(name), Fmt(value.is_number() ? value.get<double>() : std::nan("")));
+      t += Row("cost", Fmt(Get(f, "cost")));
+      t += Row("converged", f.value("converged", false) ? "yes" : "no", false);
+      t += "</table>\n<table>\n<tr><th>metric</th><th>measured</th><th>model</th><th>residual "
+           "(model - measured) / scale</th></tr>\n";
+      for (const auto& r : f["residuals"])
+        t += fmt::format(
+            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td "
+            "class=\"num\">{}</td></tr>\n",
+            HtmlEscape(r.value("metric", "")), Fmt(Get(r, "measured")), Fmt(Get(r, "model")),
+            Fmt(Get(r, "residual")));
+      t += "</table>\n";
+      h = "<p class=\"note\">Least-squares fit (Ceres) of the model to the data file " +
+          HtmlEscape(f.value("data_file", "")) + ": " + HtmlEscape(f.value("message", "")) +
+          "</p>\n" + t + h;
+    }
+    sections.push_back({"sec-sweep",
+                        s.contains("optimize") ? "Optimisation"
+                        : s.contains("fit")    ? "Fit (model updating)"
+                                               : "Sweep",
+                        h});
   }
   sections.push_back({"sec-provenance", "Provenance", Provenance(dir, s)});
 

@@ -105,7 +105,7 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
   }
   if (!res.modal.empty()) {
     const auto& modes = res.modal.front().modes;
-    for (size_t k = 0; k < modes.size() && k < 6; ++k)
+    for (size_t k = 0; k < modes.size() && k < 12; ++k)
       m[fmt::format("modal.f{}_hz", k + 1)] = modes[k].freq_hz;
   }
   if (!res.campbell.points.empty()) m["campbell.modes"] = res.campbell.mode_count;

@@ -560,6 +560,14 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                        "optimize");
     }
   }
+  if (const ConfigNode* n = r.Node("fit")) {
+    st.fit = ParseFit(*n, file);
+    if (st.sweep.enabled || st.optimize.enabled) {
+      const SourceMark* km = root.KeyMark("fit");
+      throw InputError(km ? *km : n->mark(),
+                       "a study has one of the sweep, optimize and fit blocks, not several", "fit");
+    }
+  }
   if (const ConfigNode* n = r.Node("disturbances")) {
     st.disturbances = ParseDisturbances(*n, st.model, st.bearings);
   }

@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
+#include "ambsynth/core/errors.h"
 #include "ambsynth/study/config_reader.h"
 
 namespace ambsynth {
@@ -26,6 +30,29 @@ SweepVariable ParseVariableHead(const ConfigNode& item, MapReader* v,
       var.paths.push_back(ScalarString(x, "paths"));
   if (var.paths.empty()) v->Fail("paths", "list at least one path");
   return var;
+}
+
+// Variables with bounds and a start (optimize, fit).
+std::vector<SweepVariable> ParseBoundedVariables(MapReader* r, const char* what) {
+  std::vector<SweepVariable> out;
+  std::set<std::string> names;
+  for (const auto& item : RequireSeq(r->RequiredNode("variables"), "variables").items()) {
+    MapReader v(item, what);
+    SweepVariable var = ParseVariableHead(item, &v, &names);
+    // integer: the optimiser moves continuously, the design takes the nearest
+    // integer (the objective is piecewise constant in it; fine for the
+    // derivative-free algorithms, not for Ipopt or the least-squares fit).
+    var.integer = v.Bool("integer", false);
+    const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
+    if (!(to > from)) v.Fail("to", "must be above 'from'");
+    const double start = v.Quantity("start", dim::None(), 0.5 * (from + to));
+    if (!(start >= from && start <= to)) v.Fail("start", "must lie within [from, to]");
+    var.values = {from, to, start};
+    v.Finish();
+    out.push_back(var);
+  }
+  if (out.empty()) r->Fail("variables", "list at least one variable");
+  return out;
 }
 
 }  // namespace
@@ -107,23 +134,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   o.initial_step = r.Quantity("initial_step", dim::None(), 0.0);
   if (!(o.initial_step >= 0 && o.initial_step <= 1))
     r.Fail("initial_step", "must lie in [0, 1] (a fraction of each variable's range)");
-  std::set<std::string> names;
-  for (const auto& item : RequireSeq(r.RequiredNode("variables"), "variables").items()) {
-    MapReader v(item, "optimize variable");
-    SweepVariable var = ParseVariableHead(item, &v, &names);
-    // integer: the optimiser moves continuously, the design takes the nearest
-    // integer (the objective is piecewise constant in it; fine for the
-    // derivative-free algorithms, not for Ipopt).
-    var.integer = v.Bool("integer", false);
-    const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
-    if (!(to > from)) v.Fail("to", "must be above 'from'");
-    const double start = v.Quantity("start", dim::None(), 0.5 * (from + to));
-    if (!(start >= from && start <= to)) v.Fail("start", "must lie within [from, to]");
-    var.values = {from, to, start};
-    v.Finish();
-    o.variables.push_back(var);
-  }
-  if (o.variables.empty()) r.Fail("variables", "list at least one variable");
+  o.variables = ParseBoundedVariables(&r, "optimize variable");
   {
     MapReader ob(r.RequiredNode("objective"), "optimize.objective");
     o.maximize = ob.Choice("direction", {"minimize", "maximize"}, "minimize") == "maximize";
@@ -189,6 +200,67 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   }
   r.Finish();
   return o;
+}
+
+}  // namespace ambsynth
+
+namespace ambsynth {
+
+FitSpec ParseFit(const ConfigNode& node, const std::string& study_file) {
+  FitSpec f;
+  f.enabled = true;
+  MapReader r(node, "fit");
+  f.variables = ParseBoundedVariables(&r, "fit variable");
+  f.huber = r.Quantity("huber", dim::None(), 0.0);
+  if (!(f.huber >= 0)) r.Fail("huber", "must not be negative");
+  f.max_iterations = r.Int("max_iterations", 50);
+  if (f.max_iterations < 1) r.Fail("max_iterations", "must be at least 1");
+  const ConfigNode& dn = r.RequiredNode("data");
+  const std::string rel = ScalarString(dn, "data");
+  const std::filesystem::path base = std::filesystem::path(study_file).parent_path();
+  f.data_file = std::filesystem::path(rel).is_absolute() ? rel : (base / rel).string();
+  std::ifstream in(f.data_file);
+  if (!in) throw InputError(dn.mark(), "fit: cannot read the data file", "data", rel);
+  std::string line;
+  int n = 0;
+  std::set<std::string> seen;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    const SourceMark mark{f.data_file, n, 1};
+    if (cells.size() >= 2 && cells[0] == "metric" && cells[1] == "value") continue;  // header
+    if (cells.size() < 2 || cells.size() > 3)
+      throw InputError(mark, "fit data: expected metric,value[,scale]", "data", line);
+    FitDatum d;
+    d.metric = cells[0];
+    d.mark = mark;
+    try {
+      size_t used = 0;
+      d.value = std::stod(cells[1], &used);
+      if (used != cells[1].size()) throw std::invalid_argument("trailing text");
+      if (cells.size() == 3) {
+        d.scale = std::stod(cells[2], &used);
+        if (used != cells[2].size()) throw std::invalid_argument("trailing text");
+      }
+    } catch (const std::exception&) {
+      throw InputError(mark, "fit data: value and scale must be numbers", "data", line);
+    }
+    if (!std::isfinite(d.value))
+      throw InputError(mark, "fit data: value must be finite", "data", line);
+    if (cells.size() == 3 && !(d.scale > 0))
+      throw InputError(mark, "fit data: scale must be positive", "data", line);
+    if (!seen.insert(d.metric).second)
+      throw InputError(mark, "fit data: metric given twice", "data", d.metric);
+    f.data.push_back(d);
+  }
+  if (f.data.empty()) throw InputError(dn.mark(), "fit: the data file has no rows", "data", rel);
+  r.Finish();
+  return f;
 }
 
 }  // namespace ambsynth

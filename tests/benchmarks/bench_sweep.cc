@@ -1,16 +1,17 @@
 // Benchmarks of the sweep engine, each a ratio of two runs in the same process:
 //  - the 200-evaluation grid sweep of tests/engine/data/sweep_small.yaml with
 //    --jobs 2 against --jobs 1 (`ratio_jobs2_to_jobs1`; below 1 when the two
-//    threads help; measured on 2 cores: about 0.58, since sweeps run BLAS
+//    threads help; measured on 2 cores: 0.58-0.79 (run to run), since sweeps run BLAS
 //    single-threaded; 2.1 before, from oversubscription);
 //  - the evaluator cache (study/runner.h AnalysisCache) on the flywheel's
 //    closed loop, tests/engine/data/cache_flywheel.yaml: 8 controller-only
 //    candidates (Kd x Kint; structure and modal basis reused) and 8 Kp
 //    candidates (structure reused, basis rebuilt), each with the cache against
-//    without (`ratio_cached_to_rebuilt`). The cache saves the model assembly and
+//    without (`ratio_cached_to_rebuilt`; measured on 2 idle cores: 0.82 for the
+//    controller-only candidates, 0.89 for the Kp ones). The cache saves the model assembly and
 //    the basis; the per-speed eigen-analysis, which depends on the controller,
 //    dominates an evaluation, so the ratio falls with fewer speeds per candidate;
-//  - --jobs 2 against --jobs 1 on that same flywheel sweep.
+//  - --jobs 2 against --jobs 1 on that same flywheel sweep (measured: 0.60).
 //
 //   build/tests/bench_sweep --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>

@@ -22,8 +22,15 @@ cd "$src"
 "$exe" run studies/flywheel_baseline.yaml --out "$work/flywheel_baseline" >/dev/null 2>"$work/log1" || { cat "$work/log1"; exit 1; }
 "$exe" run studies/flywheel_baseline.yaml --set controllers.0.kd=0.0006 --out "$work/flywheel_kd6e-4" >/dev/null 2>"$work/log2" || { cat "$work/log2"; exit 1; }
 "$exe" run tests/engine/data/sweep_small.yaml --out "$work/sweep_small" >/dev/null 2>"$work/log3" || { cat "$work/log3"; exit 1; }
+"$exe" run tests/engine/data/optimize_small.yaml --out "$work/pareto_small" \
+  --set optimize.constraints.0.max=1000 --set optimize.pareto.metric=modal.f3_hz \
+  --set optimize.pareto.from=100 --set optimize.pareto.to=150 --set optimize.pareto.points=3 \
+  >/dev/null 2>"$work/log4" || { cat "$work/log4"; exit 1; }
+"$exe" run tests/engine/data/fit_small.yaml --out "$work/fit_small" >/dev/null 2>"$work/log5" ||
+  { cat "$work/log5"; exit 1; }
 "$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd6e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
 docs=()
 [ "${AMBSYNTH_UPDATE_DOCS:-0}" = 1 ] && docs=(--docs-shot "$src/docs/report.png")
 node "$src/tests/browser/check_reports.mjs" --artifacts "$artifacts" "${docs[@]}" \
-  "$work/flywheel_baseline/report.html" "$work/sweep_small/report.html" "$work/compare.html"
+  "$work/flywheel_baseline/report.html" "$work/sweep_small/report.html" "$work/compare.html" \
+  "$work/pareto_small/report.html" "$work/fit_small/report.html"

@@ -86,6 +86,15 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
 SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,
                              const std::string& dir, const SweepOptions& options);
 
+/// Runs the study's `fit` block (study/sweep_config.h FitSpec): Ceres least
+/// squares (engine/fit.h) of the data file's metrics over the variables, every
+/// model evaluation a row of the same store (replayed by --resume, as an
+/// optimisation). summary.json gets `fit` {parameters, residuals [{metric,
+/// measured, model, residual}], cost, iterations, converged, message}, and
+/// best_overrides.txt the fitted values.
+SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const std::string& dir,
+                    const SweepOptions& options);
+
 /// Asks a running sweep to stop after the evaluations in flight (signal-safe).
 void RequestSweepStop();
 

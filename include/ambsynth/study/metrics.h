@@ -17,7 +17,7 @@
 //   actuator.load_capacity_N (smallest over bearings), actuator.copper_loss_W
 //   (sum), actuator.bias_flux_T (largest), actuator.bias_flux_ratio (largest
 //   B0/Bsat), actuator.ki_N_per_A
-//   and actuator.ks_N_per_m (first bearing), modal.f1_hz ... modal.f6_hz (first
+//   and actuator.ks_N_per_m (first bearing), modal.f1_hz ... modal.f12_hz (first
 //   modal speed), campbell.modes.
 //
 #pragma once

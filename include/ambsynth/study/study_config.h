@@ -134,6 +134,7 @@ struct Study {
   HarmonicResponseSpec harmonic_response;
   SweepSpec sweep;        ///< `sweep` (engine/sweep.h)
   OptimizeSpec optimize;  ///< `optimize` (engine/sweep.h)
+  FitSpec fit;            ///< `fit` (engine/sweep.h RunFit)
 };
 
 /// Builds the typed study from a merged tree (after overrides).

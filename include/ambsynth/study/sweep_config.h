@@ -86,4 +86,30 @@ struct OptimizeSpec {
 
 OptimizeSpec ParseOptimize(const ConfigNode& node);
 
+/// The study's `fit` block (engine/sweep.h RunFit): model updating by
+/// nonlinear least squares (Ceres, engine/fit.h) of named metrics against
+/// measured values from a CSV file.
+///   fit:
+///     data: measured.csv        # relative to the study file; columns
+///                               # metric,value[,scale] (scale: default |value|)
+///     variables: [{name, path(s), from, to, start}]   # as optimize variables
+///     huber: 0.1                # robust loss width (scaled residuals); 0: none
+///     max_iterations: 50
+struct FitDatum {
+  std::string metric;
+  double value = 0.0, scale = 0.0;
+  SourceMark mark;  ///< file:line of the CSV row
+};
+struct FitSpec {
+  bool enabled = false;
+  std::vector<SweepVariable> variables;  ///< values = {from, to, start}
+  std::vector<FitDatum> data;
+  std::string data_file;
+  double huber = 0.0;
+  int max_iterations = 50;
+};
+
+/// `study_file` locates the data file (relative paths are from its directory).
+FitSpec ParseFit(const ConfigNode& node, const std::string& study_file);
+
 }  // namespace ambsynth
