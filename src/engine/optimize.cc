@@ -10,6 +10,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ambsynth/engine/sobol.h"
+
 namespace ambsynth {
 
 namespace {
@@ -222,16 +224,38 @@ OptimizationResult Optimize(const OptimizationProblem& p, const OptimizerOptions
   for (size_t i = 0; i < n; ++i)
     if (!(p.lower[i] <= p.x0[i] && p.x0[i] <= p.upper[i]))
       throw std::invalid_argument(fmt::format("x0: component {} is outside its bounds", i));
-  if (o.algorithm == "IPOPT") return RunIpopt(p, o);
-  OptimizationResult r = RunNlopt(p, o, o.algorithm, p.x0);
-  if (o.polish) {
-    const std::string local = p.constraints.empty() ? "BOBYQA" : "COBYLA";
-    OptimizationResult l = RunNlopt(p, o, local, r.x);
-    l.evaluations += r.evaluations;
-    l.message = r.message + "; polished by " + l.message;
-    if (l.feasible || !r.feasible) r = l;
+  const auto once = [&](const std::vector<double>& x0) {
+    OptimizationProblem q = p;
+    q.x0 = x0;
+    if (o.algorithm == "IPOPT") return RunIpopt(q, o);
+    OptimizationResult r = RunNlopt(q, o, o.algorithm, x0);
+    if (o.polish) {
+      const std::string local = p.constraints.empty() ? "BOBYQA" : "COBYLA";
+      OptimizationResult l = RunNlopt(q, o, local, r.x);
+      l.evaluations += r.evaluations;
+      l.message = r.message + "; polished by " + l.message;
+      if (l.feasible || !r.feasible) r = l;
+    }
+    return r;
+  };
+  OptimizationResult best = once(p.x0);
+  if (o.multistart > 1) {
+    // Further starts: the first points of the Sobol sequence scaled to the
+    // bounds (deterministic; seed 0, so the same for every seed); the best
+    // result wins, feasible before infeasible, then by objective.
+    const auto starts = SobolPoints(o.multistart - 1, static_cast<int>(n), 0);
+    int evaluations = best.evaluations;
+    for (const auto& u : starts) {
+      std::vector<double> x0(n);
+      for (size_t i = 0; i < n; ++i) x0[i] = p.lower[i] + u[i] * (p.upper[i] - p.lower[i]);
+      OptimizationResult r = once(x0);
+      evaluations += r.evaluations;
+      if ((r.feasible && !best.feasible) || (r.feasible == best.feasible && r.f < best.f)) best = r;
+    }
+    best.evaluations = evaluations;
+    best.message += fmt::format(" (best of {} starts)", o.multistart);
   }
-  return r;
+  return best;
 }
 
 }  // namespace ambsynth

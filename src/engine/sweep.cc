@@ -657,7 +657,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   // At most max_evaluations per stage (an optimiser may stop earlier; replayed
   // rows do not count).
   Progress progress(fmt::format("optimize '{}'", base.name),
-                    std::max(0, static_cast<int>(stages) * spec.max_evaluations -
+                    std::max(0, static_cast<int>(stages) * spec.multistart * spec.max_evaluations -
                                     static_cast<int>(store.Rows(run_id).size())),
                     stderr, isatty(fileno(stderr)) != 0);
   SequentialEvaluator evaluate(root, study_file, spec.variables, &store, run_id, opt.cache,
@@ -685,6 +685,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.max_evaluations = spec.max_evaluations;
   oo.seed = spec.seed;
   oo.initial_step = spec.initial_step;
+  oo.multistart = spec.multistart;
   oo.constraint_tolerance = 1e-6;
   openblas_set_num_threads(1);
   spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations{}", base.name,

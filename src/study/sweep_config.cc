@@ -131,6 +131,8 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   o.max_evaluations = r.Int("max_evaluations", 200);
   if (o.max_evaluations < 1) r.Fail("max_evaluations", "must be at least 1");
   o.seed = r.Int("seed", 1);
+  o.multistart = r.Int("multistart", 1);
+  if (o.multistart < 1 || o.multistart > 1000) r.Fail("multistart", "must lie in 1..1000");
   o.initial_step = r.Quantity("initial_step", dim::None(), 0.0);
   if (!(o.initial_step >= 0 && o.initial_step <= 1))
     r.Fail("initial_step", "must lie in [0, 1] (a fraction of each variable's range)");

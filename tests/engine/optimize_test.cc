@@ -95,6 +95,34 @@ TEST(Optimize, HockSchittkowski71) {
   }
 }
 
+// Multistart: f(x) = (x^2 - 1)^2 + 0.3 x on [-2, 2] has a local minimum near
+// x = 0.96 and the global one near x = -1.04 (roots of f' = 4x^3 - 4x + 0.3,
+// found here by Newton's method). A local search from 1.5 stops at the local
+// one; with 4 starts (x0 and 3 Sobol points: 0.5, 0.75, 0.25 of the range,
+// i.e. 0, 1, -1) it finds the global one.
+TEST(Optimize, MultistartFindsTheGlobalOfTwoMinima) {
+  OptimizationProblem p;
+  p.lower = {-2};
+  p.upper = {2};
+  p.x0 = {1.5};
+  p.objective = [](const std::vector<double>& x) {
+    return std::pow(x[0] * x[0] - 1, 2) + 0.3 * x[0];
+  };
+  const auto root = [](double x) {
+    for (int k = 0; k < 50; ++k) x -= (4 * x * x * x - 4 * x + 0.3) / (12 * x * x - 4);
+    return x;
+  };
+  const double local = root(1.0), global = root(-1.0);
+  OptimizerOptions o;
+  o.algorithm = "BOBYQA";
+  o.max_evaluations = 500;
+  EXPECT_NEAR(Optimize(p, o).x[0], local, 1e-5);
+  o.multistart = 4;
+  const OptimizationResult r = Optimize(p, o);
+  EXPECT_NEAR(r.x[0], global, 1e-5) << r.message;
+  EXPECT_NE(r.message.find("best of 4 starts"), std::string::npos) << r.message;
+}
+
 TEST(Optimize, DeterministicForASeed) {
   OptimizerOptions o;
   o.algorithm = "ISRES";

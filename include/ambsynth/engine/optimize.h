@@ -7,7 +7,8 @@
 //     penalty 1e3 * sum max(0, g)^2 / scale), "ISRES" (global, constraints),
 //     "COBYLA" (local, constraints), "BOBYQA", "SBPLX" (local, bounds only:
 //     penalty as above). `polish` runs a local algorithm (COBYLA when there are
-//     constraints, else BOBYQA) from the global result.
+//     constraints, else BOBYQA) from the global result; `multistart` repeats
+//     the whole from further Sobol starting points and keeps the best.
 //   "IPOPT": interior point for smooth problems, gradients of f and g by central
 //     differences (step 1e-6 max(1, |x|)), limited-memory Hessian. Use it when
 //     the objective and constraints are smooth in x (e.g. a Kreisselmeier-
@@ -43,6 +44,9 @@ struct OptimizerOptions {
   /// default, which for COBYLA is a large step); a small step keeps a local
   /// search near a good start (e.g. a feasible hand-tuned design).
   double initial_step = 0.0;
+  /// Starts of the (local) algorithm: x0, then multistart - 1 Sobol points in
+  /// the bounds; the best result is returned. max_evaluations applies per start.
+  int multistart = 1;
 };
 
 struct OptimizationResult {

@@ -75,6 +75,7 @@ struct OptimizeSpec {
   int max_evaluations = 200;
   int seed = 1;
   double initial_step = 0.0;             ///< fraction of each range (engine/optimize.h); 0: default
+  int multistart = 1;                    ///< starts (engine/optimize.h)
   std::vector<SweepVariable> variables;  ///< values = {from, to, start}
   std::string objective;                 ///< metric name, or "weighted_sum" with `terms`
   std::vector<ObjectiveTerm> terms;
