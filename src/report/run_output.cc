@@ -146,6 +146,9 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.sensitivity.enabled) {
       WriteAxisResponseCsv((stage / "sensitivity.csv").string(), res.sensitivity);
       WriteSensitivityPeaksCsv((stage / "sensitivity_peaks.csv").string(), res.sensitivity_peaks);
+      if (!res.sensitivity_speed_peaks.empty())
+        WriteSensitivitySpeedsCsv((stage / "sensitivity_speeds.csv").string(),
+                                  res.sensitivity_speed_peaks);
       WriteAxisResponseCsv((stage / "bode_controller.csv").string(), res.controller_bode);
       WriteAxisResponseCsv((stage / "loop_gain.csv").string(), res.loop_gain);
       WriteAxisResponseCsv((stage / "compliance.csv").string(), res.compliance);
@@ -228,13 +231,27 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     if (study.sensitivity.enabled) {
       double peak = 0.0;
       std::string worst = "A";
+      double at = res.sensitivity_speed;
       for (const auto& p : res.sensitivity_peaks) {
         peak = std::max(peak, p.peak);
         worst = std::max(worst, p.zone);
       }
+      nlohmann::json speeds = nlohmann::json::array();
+      for (const auto& [w, peaks] : res.sensitivity_speed_peaks) {
+        speeds.push_back(RadPerSecToRpm(w));
+        for (const auto& p : peaks) {
+          if (p.peak > peak) {
+            peak = p.peak;
+            at = w;
+          }
+          worst = std::max(worst, p.zone);
+        }
+      }
       j["sensitivity"] = {{"peak_max", peak},
                           {"zone_worst", worst},
-                          {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)}};
+                          {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)},
+                          {"peak_speeds_rpm", speeds},
+                          {"peak_max_at_rpm", RadPerSecToRpm(at)}};
     }
     if (study.harmonic_response.enabled) {
       double vmax = 0.0, mmin = std::numeric_limits<double>::infinity(), at = 0.0, rmax = 0.0;

@@ -178,6 +178,17 @@ void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<Sensiti
                          G(p.freq_hz), p.zone));
 }
 
+void WriteSensitivitySpeedsCsv(
+    const std::string& path,
+    const std::vector<std::pair<double, std::vector<SensitivityPeak>>>& speed_peaks) {
+  Csv csv(path);
+  csv.Line("speed_rpm,bearing,axis,peak,peak_db,freq_hz,zone");
+  for (const auto& [w, peaks] : speed_peaks)
+    for (const auto& p : peaks)
+      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(w)), p.bearing, p.axis,
+                           G(p.peak), G(p.peak_db), G(p.freq_hz), p.zone));
+}
+
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs) {
   Csv csv(path);
   csv.Line("harmonic,mode,speed_rpm,freq_hz,whirl");

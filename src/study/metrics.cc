@@ -56,6 +56,8 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
   if (!res.sensitivity_peaks.empty()) {
     double p = 0;
     for (const auto& s : res.sensitivity_peaks) p = std::max(p, s.peak);
+    for (const auto& [w, peaks] : res.sensitivity_speed_peaks)
+      for (const auto& s : peaks) p = std::max(p, s.peak);
     m["sensitivity.peak_max"] = p;
   }
   if (!res.harmonic.voltage.empty()) {

@@ -300,6 +300,9 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
       out.controller_bode =
           ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
       out.loop_gain = LoopGain(out.sensitivity);
+      for (double w : study.sensitivity.peak_speeds)
+        out.sensitivity_speed_peaks.emplace_back(
+            w, SensitivityPeaks(Sensitivity(setup.def, w, study.sensitivity.frequencies)));
       out.analyses.push_back("sensitivity");
     }
     if (study.harmonic_response.enabled) {

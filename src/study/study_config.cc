@@ -519,6 +519,12 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       if (!(st.sensitivity.frequencies.front() > 0))
         c.Fail("frequencies", "frequencies must be positive");
     }
+    if (const ConfigNode* ps = c.Node("peak_speeds")) {
+      st.sensitivity.peak_speeds =
+          ParseGrid(*ps, "peak_speeds", dim::Frequency(), "analyses.sensitivity");
+      for (double w : st.sensitivity.peak_speeds)
+        if (w < 0) c.Fail("peak_speeds", "speeds must not be negative");
+    }
     c.Finish();
   }
   const ConfigNode* fr_node = ar.Node("frequency_response");

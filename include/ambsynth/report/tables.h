@@ -43,6 +43,10 @@ void WritePairResponseCsv(const std::string& path, const std::vector<AxisRespons
 void WriteHarmonicResponseCsvs(const std::string& dir, const HarmonicResponseResult& r);
 /// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone
 void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks);
+/// speed_rpm,bearing,axis,peak,peak_db,freq_hz,zone (analysis sensitivity, peak_speeds).
+void WriteSensitivitySpeedsCsv(
+    const std::string& path,
+    const std::vector<std::pair<double, std::vector<SensitivityPeak>>>& speed_peaks);
 
 /// critical_speeds.csv: harmonic,mode,speed_rpm,freq_hz,whirl
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs);

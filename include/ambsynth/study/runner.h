@@ -43,6 +43,8 @@ struct RunResults {
   std::vector<AxisResponse> pair_responses;  ///< analysis frequency_response
   HarmonicResponseResult harmonic;           ///< analysis harmonic_response
   std::vector<SensitivityPeak> sensitivity_peaks;
+  /// analysis sensitivity, peak_speeds: the peaks at each further speed.
+  std::vector<std::pair<double, std::vector<SensitivityPeak>>> sensitivity_speed_peaks;
 };
 
 /// The closed loop of a study: the structure without the bearings' equivalent

@@ -91,6 +91,10 @@ struct SensitivitySpec {
   bool enabled = false;
   double speed = -1.0;              ///< rad/s; < 0: top of the closed-loop speed range (or 0)
   std::vector<double> frequencies;  ///< rad/s
+  /// Further speeds (rad/s) where only the peaks of |S| are computed
+  /// (sensitivity_speeds.csv); summary.json and the metric sensitivity.peak_max
+  /// take the largest peak over `speed` and these.
+  std::vector<double> peak_speeds;
 };
 
 struct FrequencyResponseSpec {

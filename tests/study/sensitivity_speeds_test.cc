@@ -1,0 +1,78 @@
+// analyses.sensitivity.peak_speeds: the peaks of |S| at further speeds
+// (sensitivity_speeds.csv) equal the full sensitivity analysis run at that
+// speed (sensitivity_peaks.csv of a second run), and summary.json's peak_max
+// is the largest over all speeds (the same numbers, read back).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "testutil/testutil.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::ReadText;
+using ::ambsynth::testing::RunCli;
+using ::ambsynth::testing::SourcePath;
+using ::ambsynth::testing::TempDir;
+
+std::vector<std::vector<std::string>> Csv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(ReadText(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(SensitivitySpeeds, PeaksAtFurtherSpeedsEqualTheFullAnalysisThere) {
+  TempDir dir;
+  // The small closed-loop study of the controller tests, copied next to its includes.
+  const std::string base = SourcePath("tests/study/data/bad_controller_base.yaml");
+  std::string text = ReadText(base);
+  const std::string analyses = "analyses:\n";
+  ASSERT_NE(text.find(analyses), std::string::npos);
+  const std::string study = SourcePath("tests/study/data") + "/.sensitivity_speeds_test.yaml";
+  auto write = [&](const std::string& sens) {
+    std::string t = text;
+    t.replace(t.find(analyses), analyses.size(), analyses + "  sensitivity: " + sens + "\n");
+    std::ofstream(study) << t;
+  };
+  write("{speed: 10000 rpm, peak_speeds: [2000 rpm, 6000 rpm]}");
+  const auto a = RunCli("run " + study + " --out " + dir.File("a"));
+  write("{speed: 6000 rpm}");
+  const auto b = RunCli("run " + study + " --out " + dir.File("b"));
+  std::remove(study.c_str());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto speeds = Csv(dir.File("a") + "/sensitivity_speeds.csv");
+  const auto at6000 = Csv(dir.File("b") + "/sensitivity_peaks.csv");
+  ASSERT_EQ(speeds.size(), 2 * at6000.size());  // 2 speeds x 4 axes
+  for (size_t k = 0; k < at6000.size(); ++k) {
+    const auto& row = speeds[at6000.size() + k];  // the 6000 rpm rows
+    EXPECT_EQ(row[0], "6000");
+    EXPECT_EQ(row[1], at6000[k][0]);                      // bearing
+    EXPECT_EQ(row[3], at6000[k][2]) << row[1] << row[2];  // peak, same digits
+  }
+  std::ifstream in(dir.File("a") + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  double largest = 0;
+  for (const auto& r : speeds) largest = std::max(largest, std::stod(r[3]));
+  for (const auto& r : Csv(dir.File("a") + "/sensitivity_peaks.csv"))
+    largest = std::max(largest, std::stod(r[2]));
+  EXPECT_NEAR(j["sensitivity"]["peak_max"].get<double>(), largest, 1e-9 * largest);
+  EXPECT_EQ(j["sensitivity"]["peak_speeds_rpm"].size(), 2u);
+}
+
+}  // namespace
+}  // namespace ambsynth
