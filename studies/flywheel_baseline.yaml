@@ -79,12 +79,12 @@
 #    (its "almost 1000 V" without against 70-120 V with) over the range, though
 #    at 20,000 rpm the notches do lower it (1301 against 1665 V). The 5647 V
 #    peak sits next to an unstable mode above the band (20X at 9600 rpm meets
-#    the 3.20 kHz mode), where no steady state exists. On a loop that is stable where
-#    the runout acts, the seed's direction holds: the co-designed bearing and
+#    the 3.20 kHz mode), where no steady state exists. On a loop designed for
+#    the voltage, the seed's direction holds: the co-designed bearing and
 #    controller (studies/flywheel_codesign.yaml, its optimum in
-#    flywheel_codesign_optimum.sets) need 21.9 V with the notches and 28.7 V
+#    flywheel_codesign_optimum.sets) need 9.43 V with the notches and 12.3 V
 #    without (flywheel_codesign_notches_off.sets), 31 % more; the notched 6X and
-#    11X-13X lines carry 5.8 V of the 28.7 V (that study's header).
+#    11X-13X lines carry 2.5 V of the 12.3 V (that study's header).
 #  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
 #    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
 study:

@@ -17,8 +17,12 @@
 #   - no 1X notch: on from 16,000 rpm it makes its own pole unstable near
 #     260-320 Hz with the low lead; the imbalance response it would remove
 #     stays at 7 % of the catcher clearance without it;
-#   - the seed's 6X/11X/12X/13X tracking notches (on from 4000 rpm, as in the
-#     baseline) and fixed notches at 7500 (on from 16,000 rpm) and 10,500 rad/s.
+#   - the seed's 6X/11X/12X/13X tracking notches, on from 6000 rpm (the
+#     baseline turns them on at 4000 rpm; there 6X-13X = 400-870 Hz sits in the
+#     loop's crossover and the sensitivity peaks at 3.9 for the start design
+#     and at 4.5 for the first optimum, which constrained |S| at 20,000 rpm
+#     only; from 6000 rpm the start design stays below 2.7 at every speed),
+#     and fixed notches at 7500 (on from 16,000 rpm) and 10,500 rad/s.
 # The search then sets the numbers.
 #
 # Variables (both bearings and every axis tied): turns (integer), gap, bias
@@ -47,7 +51,10 @@
 #     (0.13 % structural damping, which the bearings do not see) set a floor
 #     that no bearing design changes; every mode the loop does move must be
 #     better damped than that floor allows to check (this is the honest bound);
-#   - ISO 14839-3 sensitivity peak <= 3 (zone A) at 20,000 rpm, the rated speed;
+#   - ISO 14839-3 sensitivity peak <= 3 (zone A) over the speed range: at
+#     20,000 rpm (the full curves) and at 0, 3000, 6000, 10,000 and 16,000 rpm
+#     (peak_speeds: the notch turn-on speeds, where |S| peaks over speed, and
+#     between; a grid every 2000 rpm gives the same maximum for the start);
 #   - voltage margin >= 20 % (peak <= 120 V of the 150 V supply);
 #   - displacement <= 0.3 of the catcher clearance (ISO 14839-2 zone A limit);
 #   - load capacity >= 90 N: the right bearing carries 55.7 % of the rotor's
@@ -74,43 +81,50 @@
 #     $(sed 's/^/--set /' /tmp/codesign/best_overrides.txt) \
 #     --set numerics.modes=160 --set analyses.closed_loop.speeds.points=81
 #
-# Results (2026-12-13, this file as committed; 120 evaluations in 11 min 35 s;
-# `summary.json` optimum = evaluation 23; tests/engine/codesign_test.cc reruns
-# the study at a CI resolution twice and gets the same rows):
+# Results (2026-12-13, this file as committed; 120 evaluations in 16.5 min on
+# one core; `summary.json` optimum = evaluation 93; tests/engine/codesign_test.cc
+# reruns the study at a CI resolution twice and gets the same rows):
 #
-#   quantity                          baseline    start (eval 0)  optimum (eval 23)
-#   turns / gap / bias / pole area    140 / 0.508 mm / 3.077 A / 6 cm^2
-#                                                 same            107 / 0.555 mm /
-#                                                                 3.045 A / 5.53 cm^2
-#   Kp / Kd / Kint                    8 / 8e-4 s / 80  same       7.26 / 7.13e-4 s / 72.0
-#   leads                             3 (18, 4, 6)  1: 6 at 2500  1: 3.67 at 2383 rad/s
-#   notch Q                           10          10              10.24
-#   Ki (N/A), Ks (N/m)                156.6, 8.59e5  same         70.1, 3.49e5
-#   peak coil voltage (V)             5647        72.6            21.9 (margin 85 %)
-#   sensitivity peak at 20,000 rpm    1.84        2.24            2.50 (zone A)
-#   displacement / catcher clearance  0.09        0.066           0.090 (zone A)
-#   min damping ratio in band         0.13 %      0.13 %          0.13 % (housing)
-#   load capacity (N), bias flux      992, 0.35 Bsat  same        914, 0.24 Bsat
-#   copper loss at bias, both (W)     27.8        27.8            20.8
-#   peak coil current (A)             -           4.04            3.74
+#   quantity                          baseline       start (eval 0)  optimum (eval 93)
+#   turns / gap / bias / pole area    140 / 0.508 mm / 3.077 A / 6 cm^2   80 / 0.514 mm /
+#                                                    same            4.58 A / 4.0 cm^2
+#   Kp / Kd / Kint                    8 / 8e-4 s / 80  same          5.88 / 3.05e-4 s / 79.0
+#   leads                             3 (18, 4, 6)   1: 6 at 2500    1: 5.36 at 1803 rad/s
+#   notch Q                           10             10              11.7
+#   Ki (N/A), Ks (N/m), L (mH)        156.6, 8.59e5, 14.3   same     49.6, 4.00e5, 3.1
+#   peak coil voltage (V)             5647           73.3            9.43 (margin 94 %)
+#   sensitivity peak over 0-20k rpm   -              2.69 (6000)     2.98 (6000 rpm, zone A)
+#   displacement / catcher clearance  0.09           0.066           0.136 (zone A)
+#   min damping ratio in band         0.13 %         0.13 %          0.13 % (housing)
+#   load capacity (N), bias flux      992, 0.35 Bsat  same           662, 0.29 Bsat
+#   copper loss at bias, both (W)     27.8           27.8            35.1
+#   peak coil current (A), margin     -              4.04, 42 %      5.27, 25 %
 #
-# What the search did: fewer turns (L from 14.3 to 7.0 mH) with a wider gap
-# lowers the volts per ampere of control current; Ki falls to 70 N/A and Kp
-# barely moves, so the bearing is softer (its stiffness follows Ki Kp); a
-# lower-gain lead keeps enough phase at the rigid-body modes. The active limit
-# is the sensitivity peak (the search's later steps with S = 4-8 were
-# infeasible). Checked at a finer resolution (--single with the optimum, 160
-# modes, 81 closed-loop speeds): stable at every speed, 21.9 V, the same
-# numbers. Without the cascaded notches (every notch off) the same design
-# needs 28.7 V (31 % more: the seed's direction, far less than its 1000 V
-# against 120 V). Read from waterfall.csv at 16,800 rpm (brg_left.x): the
-# notches null the 6X and 11X-13X lines, which without them carry 5.8 of the
-# 28.7 V; the rest is spread over the low orders (1X 2.8-3.0 V, 4X 2.7 V, 2X,
-# 3X, 5X, 8X 1.5-1.8 V each), which the notches leave alone. The seed's loop
-# put far more of its voltage into the notched orders.
-# Caveat, as for the baseline: 6-8 retained modes above the band (2.70 kHz
-# and up, rotor modes without structural damping) are slightly unstable at
-# every speed; the verdict is over the band, as the issue defines it.
+# What the search did: fewer turns (80, the lower bound) and a smaller pole
+# area (4 cm^2, its lower bound) cut the inductance from 14.3 to 3.1 mH, so a
+# volt buys far more control current; the bias rises to 4.58 A to keep Ki (and
+# the bias flux stays at 0.29 Bsat); Kd falls to its bound and the lead moves
+# down to 1803 rad/s (its bound) with more gain. The active limits: the
+# sensitivity peak (2.98 against 3, at the 6000 rpm notch turn-on) and the
+# bounds of turns, pole area, Kd and lead centre; widening those bounds is the
+# next study. The price: copper loss at bias 35 W instead of 28 W, the orbit
+# at 14 % of the catcher clearance instead of 7 %, and 25 % current margin.
+# Checked at a finer resolution (--single with the optimum, 160 modes, 81
+# closed-loop speeds, |S| every 500 rpm): stable at every speed, 9.43 V, |S|
+# at most 2.975 (6000 rpm). Without the cascaded notches
+# (flywheel_codesign_notches_off.sets) the same design needs 12.3 V (31 %
+# more: the seed's direction, far less than its 1000 V against 120 V). Read
+# from waterfall.csv at 16,800 rpm (brg_left.x): the notched 6X and 11X-13X
+# lines carry 2.5 of the 12.3 V without the notches; the rest is spread over
+# the low orders (4X 1.2 V, 1X 1.0 V, 2X and 3X 0.9 V each), which the notches
+# leave alone. The seed's loop put far more of its voltage into the notched
+# orders.
+# Caveat, as for the baseline: 8 retained modes above the band (2.70 kHz and
+# up, rotor modes without structural damping) are slightly unstable at every
+# speed; the verdict is over the band, as the issue defines it.
+# An earlier formulation of this study constrained |S| at 20,000 rpm only and
+# turned the tracking notches on at 4000 rpm: its optimum (21.9 V) had |S| of
+# 4.5 at 4000 rpm (zone C), which is why |S| is now constrained over speed.
 study:
   name: flywheel_codesign
   description: >-
@@ -125,10 +139,10 @@ controllers:
     leads:
       - {centre: 2500 rad/s, gain: 6}
     notches:
-      - {name: 6X, harmonic: 6, q: 10, on_from: 4000 rpm}
-      - {name: 11X, harmonic: 11, q: 10, on_from: 4000 rpm}
-      - {name: 12X, harmonic: 12, q: 10, on_from: 4000 rpm}
-      - {name: 13X, harmonic: 13, q: 10, on_from: 4000 rpm}
+      - {name: 6X, harmonic: 6, q: 10, on_from: 6000 rpm}
+      - {name: 11X, harmonic: 11, q: 10, on_from: 6000 rpm}
+      - {name: 12X, harmonic: 12, q: 10, on_from: 6000 rpm}
+      - {name: 13X, harmonic: 13, q: 10, on_from: 6000 rpm}
       - {name: f7500, centre: 7500 rad/s, q: 10, on_from: 16000 rpm}
       - {name: f10500, centre: 10500 rad/s, q: 10}
 disturbances:
@@ -140,7 +154,12 @@ disturbances:
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 41}}
   harmonic_response: {speeds: {from: 0 rpm, to: 20000 rpm, points: 101}}
-  sensitivity: {speed: 20000 rpm}
+  sensitivity:
+    speed: 20000 rpm
+    # |S| also at the notch turn-on speeds (the peak of |S| over speed sits
+    # there) and between: every 2000 rpm gives the same maximum for the start
+    # design (2.69 at 6000 rpm).
+    peak_speeds: [0 rpm, 3000 rpm, 6000 rpm, 10000 rpm, 16000 rpm]
 optimize:
   algorithm: COBYLA
   max_evaluations: 120

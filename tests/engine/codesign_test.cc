@@ -1,5 +1,6 @@
 // studies/flywheel_codesign.yaml at a CI resolution (9 closed-loop speeds,
-// 21 disturbance speeds, 80 retained modes, 16 evaluations): the study's
+// 21 disturbance speeds, 80 retained modes, 150 sensitivity frequencies, 16
+// evaluations): the study's
 // declared acceptance passes (a feasible design, below the baseline's 5647 V),
 // the optimum improves on the start design, every constraint holds at the
 // optimum, and a second run with the same seed gives the same rows. The full
@@ -41,7 +42,11 @@ std::vector<std::tuple<int, std::string, std::string>> Rows(const std::string& d
 
 const char* kCiResolution =
     " --set analyses.closed_loop.speeds.points=9 --set analyses.harmonic_response.speeds.points=21"
-    " --set numerics.modes=80 --set optimize.max_evaluations=16";
+    " --set numerics.modes=80 --set optimize.max_evaluations=16"
+    " --set 'analyses.sensitivity.frequencies.from=1 Hz'"
+    " --set 'analyses.sensitivity.frequencies.to=4400 Hz'"
+    " --set analyses.sensitivity.frequencies.points=150"
+    " --set analyses.sensitivity.frequencies.scale=log";
 
 TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   TempDir dir;
