@@ -432,6 +432,34 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
   return out;
 }
 
+namespace {
+
+// The identity and provenance keys every sweep, optimisation and fit
+// summary.json starts with.
+nlohmann::json SummaryHeader(const std::string& study, const std::string& run_id,
+                             const std::string& study_file, const std::string& started) {
+  nlohmann::json j;
+  j["study"] = study;
+  j["run_id"] = run_id;
+  j["study_file"] = study_file;
+  const Provenance prov = CurrentProvenance();
+  j["ambsynth_version"] = prov.version;
+  j["ambsynth_revision"] = prov.revision;
+  j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+  j["started"] = started;
+  j["finished"] = UtcNowIso();
+  return j;
+}
+
+// summary.json, written last and renamed into place (readers never see half).
+void WriteSummary(const std::string& dir, const nlohmann::json& j) {
+  const fs::path tmp = fs::path(dir) / ".summary.json.tmp";
+  std::ofstream(tmp) << j.dump(2) << '\n';
+  fs::rename(tmp, fs::path(dir) / "summary.json");
+}
+
+}  // namespace
+
 void CheckSweep(const ConfigNode& root, const std::string& study_file) {
   CheckVariables(root, study_file, ParseStudy(root, study_file).sweep.variables, 0, "sweep");
 }
@@ -501,18 +529,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());
 
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
-  nlohmann::json j;
-  j["study"] = base.name;
-  j["run_id"] = run_id;
-  j["study_file"] = study_file;
-  {
-    const Provenance prov = CurrentProvenance();
-    j["ambsynth_version"] = prov.version;
-    j["ambsynth_revision"] = prov.revision;
-    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
-    j["started"] = started;
-    j["finished"] = UtcNowIso();
-  }
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   j["sweep"] = {{"method", spec.method},
                 {"evaluations", sum.total},
                 {"stored", rows.size()},
@@ -521,9 +538,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
                 {"failed", std::count_if(rows.begin(), rows.end(),
                                          [](const auto& r) { return r.status == "failed"; })},
                 {"complete", rows.size() == candidates.size()}};
-  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
-  std::ofstream(js_tmp) << j.dump(2) << '\n';
-  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  WriteSummary(dir, j);
   return sum;
 }
 
@@ -776,18 +791,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
             {"metrics", nlohmann::json::parse(p->row->metrics)}};
   };
   const Parsed* best = best_under(bounds);
-  nlohmann::json j;
-  j["study"] = base.name;
-  j["run_id"] = run_id;
-  j["study_file"] = study_file;
-  {
-    const Provenance prov = CurrentProvenance();
-    j["ambsynth_version"] = prov.version;
-    j["ambsynth_revision"] = prov.revision;
-    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
-    j["started"] = started;
-    j["finished"] = UtcNowIso();
-  }
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   j["optimize"] = {{"algorithm", spec.algorithm},
                    {"objective", spec.objective},
                    {"direction", spec.maximize ? "maximize" : "minimize"},
@@ -881,9 +885,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     sum.acceptance_message = fmt::format("{}", fmt::join(failures, "; "));
     j["acceptance"] = {{"passed", failures.empty()}, {"failures", failures}};
   }
-  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
-  std::ofstream(js_tmp) << j.dump(2) << '\n';
-  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  WriteSummary(dir, j);
   return sum;
 }
 
@@ -942,18 +944,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());
-  nlohmann::json j;
-  j["study"] = base.name;
-  j["run_id"] = run_id;
-  j["study_file"] = study_file;
-  {
-    const Provenance prov = CurrentProvenance();
-    j["ambsynth_version"] = prov.version;
-    j["ambsynth_revision"] = prov.revision;
-    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
-    j["started"] = started;
-    j["finished"] = UtcNowIso();
-  }
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   nlohmann::json fj = {
       {"data_file", spec.data_file}, {"evaluations", rows.size()}, {"complete", !sum.interrupted}};
   if (!sum.interrupted) {
@@ -986,9 +977,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
     WriteBestOverrides(dir, spec.variables, params);
   }
   j["fit"] = fj;
-  const fs::path js_tmp = fs::path(dir) / ".summary.json.tmp";
-  std::ofstream(js_tmp) << j.dump(2) << '\n';
-  fs::rename(js_tmp, fs::path(dir) / "summary.json");
+  WriteSummary(dir, j);
   return sum;
 }
 

@@ -22,17 +22,7 @@ using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
 
 std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
+  return ::ambsynth::testing::ReadCsvCells(path);
 }
 
 TEST(RootLocus, StabilityMapMatchesDirectEvaluations) {

@@ -20,18 +20,10 @@ using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
 
+// The data rows (header dropped).
 std::vector<std::vector<std::string>> Csv(const std::string& path) {
-  std::vector<std::vector<std::string>> rows;
-  std::stringstream in(ReadText(path));
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    rows.push_back(cells);
-  }
+  auto rows = ::ambsynth::testing::ReadCsvCells(path);
+  if (!rows.empty()) rows.erase(rows.begin());
   return rows;
 }
 

@@ -64,4 +64,18 @@ std::string ReadText(const std::string& path) {
   return ss.str();
 }
 
+std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 }  // namespace ambsynth::testing

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 namespace ambsynth::testing {
 
@@ -13,6 +14,9 @@ std::string SourcePath(const std::string& rel);
 
 /// The whole text of a file ("" if it cannot be read).
 std::string ReadText(const std::string& path);
+
+/// The rows of a plain CSV file (no quoting) as cells, header row included.
+std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path);
 
 /// A fresh temporary directory, removed with the object.
 class TempDir {
