@@ -630,6 +630,18 @@ class SequentialEvaluator {
   bool memo_ok_ = false;
 };
 
+// Runs a sequential search; a stop request (SequentialEvaluator throws
+// "stopped") marks the run interrupted instead of failing it.
+template <class F>
+void UntilStopped(F&& search, SweepSummary* sum) {
+  try {
+    search();
+  } catch (const std::runtime_error&) {
+    if (!g_stop.load()) throw;
+    sum->interrupted = true;
+  }
+}
+
 // The optimum as --set overrides of the study (one PATH=VALUE per line), so
 // that `ambsynth run STUDY --single --set-file best_overrides.txt` re-runs the
 // design alone (at other resolutions with more --set).
@@ -739,12 +751,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
         });
       }
     evaluate.Forget();  // a new stage starts from x0 (seen before: not evaluated again)
-    try {
-      message = Optimize(prob, oo).message;
-    } catch (const std::runtime_error& e) {
-      if (!g_stop.load()) throw;
-      sum.interrupted = true;
-    }
+    UntilStopped([&] { message = Optimize(prob, oo).message; }, &sum);
   }
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
@@ -935,12 +942,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   spdlog::info("fit '{}': {} variable(s) to {} value(s) of {}", base.name, spec.variables.size(),
                spec.data.size(), spec.data_file);
   FitResult fr;
-  try {
-    fr = Fit(fp, spec.max_iterations);
-  } catch (const std::runtime_error& e) {
-    if (!g_stop.load()) throw;
-    sum.interrupted = true;
-  }
+  UntilStopped([&] { fr = Fit(fp, spec.max_iterations); }, &sum);
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());

@@ -26,6 +26,9 @@ Study Candidate(const std::vector<std::string>& sets) {
 }
 
 void ExpectSameResults(const RunResults& a, const RunResults& b) {
+  // The study runs the closed loop at 2 speeds and the harmonic response at 2.
+  ASSERT_EQ(a.stability.size(), 2u);
+  ASSERT_FALSE(a.harmonic.voltage.empty());
   ASSERT_EQ(a.stability.size(), b.stability.size());
   for (size_t i = 0; i < a.stability.size(); ++i) {
     EXPECT_EQ(a.stability[i].spectral_abscissa, b.stability[i].spectral_abscissa);

@@ -29,12 +29,14 @@ std::vector<std::vector<std::string>> Csv(const std::string& path) {
 
 TEST(SensitivitySpeeds, PeaksAtFurtherSpeedsEqualTheFullAnalysisThere) {
   TempDir dir;
-  // The small closed-loop study of the controller tests, copied next to its includes.
+  // The small closed-loop study of the controller tests.
   const std::string base = SourcePath("tests/study/data/bad_controller_base.yaml");
   std::string text = ReadText(base);
   const std::string analyses = "analyses:\n";
   ASSERT_NE(text.find(analyses), std::string::npos);
-  const std::string study = SourcePath("tests/study/data") + "/.sensitivity_speeds_test.yaml";
+  // In the temporary directory, next to a copy of the bearing file it includes.
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  const std::string study = dir.File("study.yaml");
   auto write = [&](const std::string& sens) {
     std::string t = text;
     t.replace(t.find(analyses), analyses.size(), analyses + "  sensitivity: " + sens + "\n");
@@ -44,7 +46,6 @@ TEST(SensitivitySpeeds, PeaksAtFurtherSpeedsEqualTheFullAnalysisThere) {
   const auto a = RunCli("run " + study + " --out " + dir.File("a"));
   write("{speed: 6000 rpm}");
   const auto b = RunCli("run " + study + " --out " + dir.File("b"));
-  std::remove(study.c_str());
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto speeds = Csv(dir.File("a") + "/sensitivity_speeds.csv");
