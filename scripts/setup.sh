@@ -22,6 +22,8 @@ PACKAGES=(
   chromium
   # scripts/nightly.sh reads `ambsynth compare --format json` with jq.
   jq
+  # CTest export_scipy: SciPy checks the exported analysed model independently.
+  python3-scipy
 )
 
 missing=()

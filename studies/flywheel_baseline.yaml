@@ -1,111 +1,132 @@
-# Closed-loop baseline of the representative 137-node flywheel (seed paper 002,
-# Lei & Palazzolo, J. Sound Vib. 314 (2008) 19-38, sec. 4). The README's example.
+# The flagship: the representative 137-node flywheel of seed paper 002 (Lei &
+# Palazzolo, J. Sound Vib. 314 (2008) 19-38, sec. 4; "Lnnn" = line of the seed
+# text) on its two magnetic bearings under the seed's controller, implemented
+# digitally. The README's example.
 #
-# What it shows: ../configs/rotors/flywheel137.yaml (stator, inside-out CFRP rotor,
-# housing; 548 DOF) on its two magnetic bearings (../configs/bearings/
-# flywheel137_amb.yaml: Ki = 156.58 N/A per bearing per axis, Ks = 0.859e6 N/m,
-# 14.3 mH coils, 2 kHz current loops, 7874 V/m sensors with 10 kHz bandwidth)
-# under the seed's controller (../configs/controllers/flywheel_seed002.yaml: PID
-# Kp 8, Kd 0.0008 s, Kint 80, tau_int 50 s, cut-off 1100 Hz, three leads, seven
-# Q = 10 notches) with the notch schedule adjusted below. The closed loop has
-# 1192 states (2 x 548 structural + per bearing axis 2 current-loop, 1 sensor and
-# 21 controller states at 20,000 rpm). Analyses: closed-loop Campbell and
-# stability at 21 speeds 0-20,000 rpm, ISO 14839-3 sensitivity, loop gain,
-# dynamic compliance and two named frequency responses at 20,000 rpm, and the
-# imbalance + runout response (waterfall, voltage and displacement margins) at
-# 101 speeds.
-#
-# The seed ties gains to stiffness by Keff = Kp Gsen GPA KI - |Kpos| (L554-555);
-# the bearing file chooses Gsen = 7874 V/m and GPA = 0.5418 A/V so that Kp = 6
-# gives its 17,977 lb/in (read in lb/in; its "148,256 N/m" cannot hold the rotor
-# against the motor's negative stiffness, see the model file).
-#
-# Run (from the repository root; about 7 s on 2 idle cores):
+# Run (from the repository root; about 70 s on 2 idle cores):
 #   ambsynth run studies/flywheel_baseline.yaml --out /tmp/flywheel_baseline
 #
-# What the seed's exact values give (studies/flywheel_seed002_exact.yaml, the seed's
-# controller and schedule unchanged): unstable at 1000-2000 rpm and 8000-15,000
-# rpm. Causes, read from campbell.csv (label column):
-#  (1) the tracking 6X, 11X, 12X, 13X notches, which the seed leaves on at all
-#      speeds, sweep through the rotor-stator modes (131-149 Hz) at 600-1500 rpm;
-#      the notch poles then go unstable (labelled brg_*.controller, damping ratio
-#      down to -3.7 % at 1000 rpm);
-#  (2) the 1X notch, on from 8000 rpm in the seed, meets this model's
-#      rotor-stator modes, whose 1X crossings lie at 6999-13,568 rpm (the seed's
-#      lay below 5000 rpm; see the model file): unstable 8000-15,000 rpm.
-#  Before the model had structural damping, (3) the assembly's backward tilt
-#  (2 Hz) and the stator's second bending (1222 Hz, swept by 11X near 7000 rpm)
-#  were also marginally unstable (-1e-4 and -0.24 %): they were undamped.
-# Changes, within the seed's structure, and why:
-#  - (3): structural damping in the model (0.5 % at the first bending/first mode
-#    of stator and housing, 50 N s/m end-plate mounts; model file header), which
-#    every flywheel study now uses;
-#  - (1): the tracking 6X, 11X, 12X and 13X notches on from 4000 rpm (the seed
-#    already turns its 1X and 7500 rad/s notches off below 4000 rpm, L570-571);
-#  - (2): the 1X notch on from 16,000 rpm, above this model's last 1X crossing
-#    (13,568 rpm, forward conical) with the notch width (10 %) clear of it.
-# The gains, leads and the fixed notches are the seed's.
+# The machine (every value's rationale is in its file):
+#  - ../configs/rotors/flywheel137.yaml: stator, inside-out CFRP rotor, housing,
+#    548 DOF; stator and housing with 0.5 % structural damping; the rotor with
+#    rotating material damping (loss factor 0.01 at 2.9 kHz, with its
+#    circulatory term); the rotor's equivalent shear modulus G = 5 GPa sets its
+#    bending modes (2.7-3.2 kHz in the loop).
+#  - ../configs/bearings/flywheel137_amb.yaml: Ki = 156.58 N/A (the seed's),
+#    Ks = 0.859e6 N/m, 14.3 mH coils, 2 kHz current loops behind a 12.5 us PWM
+#    delay, 7874 V/m sensors with 10 kHz bandwidth, 150 V / 10 A amplifiers,
+#    7 A coil rating, 254 um catcher clearance.
+#  - ../configs/controllers/flywheel_seed002.yaml: the seed's PID (Kp 8, Kint
+#    80, tau_int 50 s, cut-off 1100 Hz) and leads (10,000, 6630, 7812 rad/s),
+#    the lead gains 18, 4, 6 read in dB (the evidence: that file's header and
+#    studies/flywheel_lead_readings.yaml), Tustin-discretised at 20 kHz with a
+#    25 us computation delay.
 #
-# What to expect:
-#  - stability.csv: stable at all 21 speeds; spectral abscissa <= -0.14 1/s
-#    (the undamped-but-for-0.13 % housing modes, which the bearings do not see);
-#    highest stable modal frequency 2285 Hz (seed Table 1: 1734-1743 Hz).
-#  - summary.json: closed_loop.states 1192; max_convergence_change about 1e-2
-#    between 107 and 160 retained modes (at modes near the band's top); the
-#    verdict is the same at both levels (tests/analysis/flywheel_baseline_test.cc).
-#  - sensitivity_peaks.csv: peaks 1.84 (left) and 1.56 (right) at 324 Hz, zone A;
-#    sensitivity.csv, loop_gain.csv (L = 1/S - 1, other loops closed),
-#    compliance.csv (bearing displacement per unit force at the rotor node) and
-#    bode_controller.csv at 20,000 rpm.
-#  - frequency_response.csv: the two named pairs below.
-#  - Above the band: at every speed 18-22 retained modes between 2.75 and 11 kHz
-#    are unstable (stability.csv unstable_above_band, a run warning). They are
-#    outside the verdict by the seed's own criterion (its Table 1 "maximum stable
-#    modal frequency" of 1734-1743 Hz means its loop had unstable modes above that
-#    too), but they are real for this model: the three leads, read as unit-DC-gain
-#    leads, reach a high-frequency gain of 18 x 4 x 6 = 432. A low-pass in the
-#    chain (tried: 1.5-3 kHz, second order) destabilises the rigid modes near
-#    250 Hz instead; fixing this is a design question for the optimisation.
-#  - Disturbance response (101 speeds, imbalance + 23 runout harmonics):
-#    waterfall.csv, voltage_margin.csv, current_margin.csv, displacement_margin.csv.
-#    Peak coil voltage 5647 V at 9600 rpm (20X = 3.2 kHz next to the unstable
-#    3.20 kHz mode above the band: not a physical steady state) and 1301 V at
-#    20,000 rpm (15X), against the 150 V supply: margin -36.6. The orbits stay in
-#    zone A (at most 9 % of the 254 um catcher clearance). Without the notches
-#    (flywheel_baseline_no_notches.yaml): 1757 V peak, 1665 V at 20,000 rpm.
-#    The seed's design stayed within its amplifier's limits; this representative
-#    bearing (14.3 mH coils) with the seed's lead gains does not, by far.
-#    With notches 5647 V, without 1757 V: the opposite of the seed's direction
-#    (its "almost 1000 V" without against 70-120 V with) over the range, though
-#    at 20,000 rpm the notches do lower it (1301 against 1665 V). The 5647 V
-#    peak sits next to an unstable mode above the band (20X at 9600 rpm meets
-#    the 3.20 kHz mode), where no steady state exists. On a loop designed for
-#    the voltage, the seed's direction holds: the co-designed bearing and
-#    controller (studies/flywheel_codesign.yaml, its optimum in
-#    flywheel_codesign_optimum.sets) need 9.43 V with the notches and 12.3 V
-#    without (flywheel_codesign_notches_off.sets), 31 % more; the notched 6X and
-#    11X-13X lines carry 2.5 V of the 12.3 V (that study's header).
-#  - studies/flywheel_baseline_no_schedule.yaml: every notch on at every speed:
-#    unstable from 1000 to 15,000 rpm, the seed's low-speed instability (L573-578).
+# Changed from the seed's controller here, and why (each shown by a variant):
+#  - Kd 0.0024 s instead of 0.0008 s: on this representative bearing the seed's
+#    Kd leaves the rigid-body modes (124-274 Hz) so little phase at the ~180 Hz
+#    crossover that |S| = 6.0 (zone D; flywheel_lead_readings.yaml, evaluation
+#    0); 0.0024 s gives zone A at every speed. Higher still raises the coil voltage (the
+#    derivative gain amplifies the high runout harmonics) and destabilises the
+#    rotor's bending modes.
+#  - A fixed notch at 2.9 kHz, Q = 2, on the rotor's bending modes (2.7-3.2
+#    kHz): with Kd above about 0.0016 s they go unstable through the
+#    controller's gain there. The seed's two fixed notches "stabilise the modes
+#    adjacent to" 1193 and 1671 Hz in its model (L562-563); this is the same
+#    measure for this model's modes. The seed's 7500 and 10,500 rad/s notches
+#    stay as given.
+#  - No 1X notch: in this model every schedule of it (from 8000 rpm as the
+#    seed, or from 16,000 rpm) turns its own poles unstable next to the
+#    rigid-body modes it sits above (damping ratio -6 % at 8000 rpm, -3 % at
+#    16,000 rpm); the imbalance and 1X runout it would remove cost 6 V at
+#    20,000 rpm (the seed: the 1X harmonic "falls into the flat area of the
+#    frequency response", L694-697).
+#  - Tracking notches chosen as the seed chose its own, "based on the control
+#    output signal spectrum" (L626-628), from this model's waterfall: the
+#    seed's 6X, 11X, 12X, 13X plus 8X, 15X and 20X (this model's largest lines,
+#    the seed's runout Table 2 having 0.5 um at 20X and 0.44 um at 15X), on from
+#    6000 rpm (6X-13X), 8000 rpm (8X) and 9000 rpm (15X, 20X): at 4000 rpm, where
+#    the earlier schedule turned them on, 6X-13X sit in the crossover (|S| 3.7).
+#    The seed turns its notches on at 4000, 8000 and 16,000 rpm (L570-573).
+#  The gains Kp, Kint, the cut-off, the lead centres and gains, Q = 10 and the
+#  fixed notches are the seed's. studies/flywheel_seed002_exact.yaml runs the
+#  seed's controller unchanged (unstable at 16 of 21 speeds, notch poles).
+#
+# What to expect (the run of 2026-12-15; tests/analysis/flywheel_baseline_test.cc
+# asserts these with stated tolerances):
+#  - closed loop: 1220 states (2 x 548 structural, per bearing axis 3 coil and
+#    sensor states, 27 controller states and 1 delay line); the verdict is taken
+#    from the exact sampled-data loop (444 states: 160 structural modes, the
+#    plant sampled with its hold and delays, the Tustin controllers), checked
+#    against a 200-mode finer level (same verdict, no undecided mode, backward
+#    errors below 1e-16); SciPy's eigenvalues of the exported model agree to
+#    1e-12 (CTest export_scipy).
+#  - stable over every retained mode at all 21 speeds 0-20,000 rpm, nothing
+#    excluded. The least damped mode is the housing's 1125 Hz mode at 0.13 %
+#    (its own structural damping: the bearings do not see it); the rotor's
+#    bending modes at 2.7-3.3 kHz have 0.3-3 % damping and |L| of -11.9 dB or
+#    less around them (gain-stabilised, closed_loop_modes.csv).
+#  - ISO 14839-3: zone A at all 20 speeds (20,000 rpm and every 1000 rpm), peak
+#    2.90 at 6000 rpm (right bearing, 171 Hz; where the notches switch on),
+#    1.83-1.95 at 20,000 rpm; there the phase margin is 31.5-32.1 deg at one
+#    gain crossing (~180 Hz), the disk margin 0.53-0.57 (+-4.7 to 5.1 dB,
+#    +-30 to 32 deg), and the low-frequency gain margin -12.9 dB (the loop
+#    around the negative stiffness tolerates a gain loss of 12.9 dB).
+#  - imbalance + the seed's 23 runout harmonics at 101 speeds: a steady state
+#    at every speed; coil voltage at most 111.1 V at 5800 rpm (26 % margin to
+#    the 150 V amplifier), 98.0 V at 20,000 rpm (the seed: about 120 V,
+#    L751-753; the largest lines 4X 14 V, 14X 11 V, 17X and 3X 9 V, 7X 8 V, 2X
+#    7 V: the seed's dominant 2X-9X, L632-633, with this model's high orders
+#    beside them); coil current at most 4.18 A (40 % below the 7 A rating);
+#    orbits at most 7 % of the catcher clearance (zone A).
+#  - the seed's trends (tests: FlywheelBaseline.VoltageTrendsOfTheSeed): at
+#    20,000 rpm Kp = 2 with Kint = 20 needs 69.8 V (the seed: 70 V) against
+#    98.0 V at Kp = 8 (ratio 1.40; the seed's 120/70 = 1.71); without the
+#    cascaded tracking notches (flywheel_baseline_no_notches.yaml) 198 V at
+#    20,000 rpm and 210 V over the range (the seed: "almost 1000 V").
+#
+# Seed numbers the model meets: the rigid check (67, 124, 125, 274 Hz), the
+# highest rigid-body mode 148.6 Hz and the first bending 549 Hz (the model file);
+# Ki = 156.58 N/A; Keff at Kp = 6 read in lb/in; the closed-loop size (over 1096
+# states); stability over 0-20,000 rpm; the ~120 V coil voltage order at
+# 20,000 rpm, the 70 V at Kp = 2, and the directions of both voltage trends.
+# Seed numbers given up, and why:
+#  - the static step-load numbers (0.8 g: 109.2/12.7 um with the integrator,
+#    119/104 um without, L735-758): 104 um of static deflection under 0.8 g at
+#    Kp = 8 means a stiffness of 8.1e6 N/m (2 x 4.48e6 - 0.88e6) carrying 841 N,
+#    a rotor of about 107 kg, while the seed's own rigid check (124.5 Hz at the
+#    same Keff) gives 8.9 kg; the model keeps the modal check (its frequencies
+#    decide stability) and so cannot also meet the step loads;
+#  - the "maximum stable modal frequency" of 1734-1743 Hz (Table 1): every
+#    retained mode here is stable, up to 36 kHz;
+#  - the seed's Kd = 0.0008 s, its 1X notch and its notch schedule (above), and
+#    its dominant harmonics list (this model also has large 14X-20X lines);
+#  - the rotor's own bending modes: the paper gives no rotor data; with G = 5
+#    GPa they sit at 2.7-3.2 kHz and need the 2.9 kHz notch.
 study:
   name: flywheel_baseline
   description: >-
-    Flywheel137 on its two magnetic bearings with the seed's PID + lead + notch
-    controller (notch schedule adjusted to this model): closed-loop Campbell and
-    stability 0-20,000 rpm, ISO 14839-3 sensitivity at 20,000 rpm.
+    Flywheel137 on its two magnetic bearings under the seed's PID + lead + notch
+    controller, digital at 20 kHz, leads read in dB, Kd and the notches retuned to
+    this model: closed-loop stability over every retained mode 0-20,000 rpm, ISO
+    14839-3 sensitivity at 20 speeds, imbalance + runout coil voltage at 101 speeds.
 model: {include: ../configs/rotors/flywheel137.yaml}
 numerics:
-  modes: 160  # 107/160 modes: in-band eigenvalues agree to ~1e-2, verdicts identical
+  modes: 160  # finer check level 200 modes: same verdicts, no undecided mode
 controllers:
   - include: ../configs/controllers/flywheel_seed002.yaml
+    kd: 0.0024 s
     notches:
-      - {name: 1X, harmonic: 1, q: 10, on_from: 16000 rpm}
-      - {name: 6X, harmonic: 6, q: 10, on_from: 4000 rpm}
-      - {name: 11X, harmonic: 11, q: 10, on_from: 4000 rpm}
-      - {name: 12X, harmonic: 12, q: 10, on_from: 4000 rpm}
-      - {name: 13X, harmonic: 13, q: 10, on_from: 4000 rpm}
+      - {name: 6X, harmonic: 6, q: 10, on_from: 6000 rpm}
+      - {name: 11X, harmonic: 11, q: 10, on_from: 6000 rpm}
+      - {name: 12X, harmonic: 12, q: 10, on_from: 6000 rpm}
+      - {name: 13X, harmonic: 13, q: 10, on_from: 6000 rpm}
+      - {name: 8X, harmonic: 8, q: 10, on_from: 8000 rpm}
+      - {name: 15X, harmonic: 15, q: 10, on_from: 9000 rpm}
+      - {name: 20X, harmonic: 20, q: 10, on_from: 9000 rpm}
       - {name: f7500, centre: 7500 rad/s, q: 10, on_from: 16000 rpm}
       - {name: f10500, centre: 10500 rad/s, q: 10}
+      - {name: f2900, centre: 2.9 kHz, q: 2}
 disturbances:
   # Seed L614-616: imbalance e = 0.635 um at rotor nodes 81 and 113, 90 deg apart.
   # The eccentricity is taken of half the rotor's mass per plane (8.87 kg / 2), so
@@ -120,7 +141,9 @@ disturbances:
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 21}}
   harmonic_response: {speeds: {from: 0 rpm, to: 20000 rpm, points: 101}}
-  sensitivity: {speed: 20000 rpm}
+  sensitivity:
+    speed: 20000 rpm
+    peak_speeds: {from: 1000 rpm, to: 19000 rpm, points: 19}
   frequency_response:
     speed: 20000 rpm
     frequencies: {from: 1 Hz, to: 5 kHz, points: 300, scale: log}

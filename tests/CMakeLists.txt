@@ -8,16 +8,49 @@ target_compile_definitions(ambsynth_testutil PUBLIC
   AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AMBSYNTH_CLI="$<TARGET_FILE:ambsynth>")
 
-# One executable per layer.
+# Test tiers (CTest labels): `fast` (unit and small-model tests; the whole
+# tier runs in well under a minute: ctest -L fast), `slow` (the flywheel
+# studies, the co-design, fits, kills and resumes of sweeps) and `integration`
+# (the browser, nightly-script, SciPy and benchmark smoke tests). The test
+# files of the slow tier, per layer:
+set(AMBSYNTH_SLOW_TESTS
+    analysis/flywheel_baseline_test.cc analysis/flywheel137_test.cc analysis/analytic_test.cc
+    analysis/seed_models_test.cc
+    study/export_test.cc
+    report/report_test.cc
+    engine/codesign_test.cc engine/fit_flywheel_test.cc engine/rootlocus_test.cc
+    engine/sweep_test.cc engine/cache_test.cc)
+
+# One executable per layer and tier.
 foreach(layer core rotor magnetics control system analysis study report engine)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
-  if(layer_tests)
-    add_executable(${layer}_tests ${layer_tests})
-    target_link_libraries(${layer}_tests PRIVATE ambsynth_testutil GTest::gtest_main nlohmann_json::nlohmann_json)
-    target_compile_options(${layer}_tests PRIVATE ${AMBSYNTH_WARNINGS})
-    add_dependencies(${layer}_tests ambsynth)
-    gtest_discover_tests(${layer}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
-  endif()
+  set(fast_tests)
+  set(slow_tests)
+  foreach(f ${layer_tests})
+    file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${f})
+    if(rel IN_LIST AMBSYNTH_SLOW_TESTS)
+      list(APPEND slow_tests ${f})
+    else()
+      list(APPEND fast_tests ${f})
+    endif()
+  endforeach()
+  foreach(tier fast slow)
+    if(tier STREQUAL "fast")
+      set(target ${layer}_tests)
+      set(sources ${fast_tests})
+    else()
+      set(target ${layer}_slow_tests)
+      set(sources ${slow_tests})
+    endif()
+    if(sources)
+      add_executable(${target} ${sources})
+      target_link_libraries(${target} PRIVATE ambsynth_testutil GTest::gtest_main nlohmann_json::nlohmann_json)
+      target_compile_options(${target} PRIVATE ${AMBSYNTH_WARNINGS})
+      add_dependencies(${target} ambsynth)
+      gtest_discover_tests(${target} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                           PROPERTIES LABELS ${tier})
+    endif()
+  endforeach()
 endforeach()
 
 if(AMBSYNTH_BUILD_BENCHMARKS)
@@ -27,10 +60,12 @@ if(AMBSYNTH_BUILD_BENCHMARKS)
   target_compile_definitions(bench_campbell PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Smoke run so the benchmark cannot rot; no time is asserted.
   add_test(NAME benchmark_smoke.campbell COMMAND bench_campbell --benchmark_filter=Campbell)
+  set_tests_properties(benchmark_smoke.campbell PROPERTIES LABELS integration)
   add_executable(bench_closed_loop benchmarks/bench_closed_loop.cc)
   target_link_libraries(bench_closed_loop PRIVATE ambsynth::core benchmark::benchmark)
   target_compile_definitions(bench_closed_loop PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME benchmark_smoke.closed_loop COMMAND bench_closed_loop --benchmark_filter=Tool_vs_Dense)
+  set_tests_properties(benchmark_smoke.closed_loop PROPERTIES LABELS integration)
   add_executable(bench_sweep benchmarks/bench_sweep.cc)
   target_link_libraries(bench_sweep PRIVATE ambsynth::core benchmark::benchmark)
   target_compile_definitions(bench_sweep PRIVATE AMBSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -45,11 +80,18 @@ endif()
 add_test(NAME report_browser
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run_browser_test.sh
                  $<TARGET_FILE:ambsynth> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts)
-set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS integration)
 
 # scripts/nightly.sh: unchanged model passes, a worse controller fails with
 # the regression named (tests/scripts/nightly_test.sh).
 add_test(NAME nightly_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/nightly_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:ambsynth>)
-set_tests_properties(nightly_script PROPERTIES TIMEOUT 300)
+set_tests_properties(nightly_script PROPERTIES TIMEOUT 300 LABELS integration)
+
+# The flagship's verdict checked by an independent tool: SciPy's eigenvalues of
+# the exported analysed model (tests/scripts/export_scipy_test.sh).
+add_test(NAME export_scipy
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/export_scipy_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ambsynth>)
+set_tests_properties(export_scipy PROPERTIES TIMEOUT 300 LABELS integration)

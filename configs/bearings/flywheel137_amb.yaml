@@ -28,7 +28,9 @@
 #   2 kHz current loop (above the 1100 Hz controller cut-off, L556); 150 V supply:
 #   the paper's final design peaks at about 120 V with imbalance and runout at
 #   20,000 rpm (L751-753) "with adequate margin against clipping" (L790-791),
-#   a 150 V bus leaves 20 %; 10 A output limit.
+#   a 150 V bus leaves 20 %; 10 A output limit. Delay 12.5 us: half the period of a
+#   40 kHz PWM bridge (the current-loop sampling of a switching amplifier), ahead of
+#   the current loop (magnetics/bearing.h).
 # Sensors: eddy-current probes of 200 mV/mil = 7874 V/m (the API 670 standard
 #   sensitivity), 10 kHz bandwidth, measuring the rotor against the stator
 #   (the paper's sensors are on the stator, L196-199), x at 0 deg, y at 90 deg.
@@ -48,7 +50,7 @@ actuator:
   max_current: 7 A
   max_control_current: 3.077 A
   winding: {wire_gauge: 18, mean_turn_length: 125 mm, temperature: 20 degC, fill_factor: 0.5}
-amplifier: {gain: 0.5418 A/V, bandwidth: 2 kHz, max_voltage: 150 V, max_current: 10 A}
+amplifier: {gain: 0.5418 A/V, bandwidth: 2 kHz, max_voltage: 150 V, max_current: 10 A, delay: 12.5 us}
 sensor: {gain: 7874 V/m, bandwidth: 10 kHz}
 equivalent_pd: {kp: 6, kd: 0.0002 s}
 # Catcher (backup) bearing radial clearance: half the magnetic gap, 10 mil, so the

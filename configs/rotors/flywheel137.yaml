@@ -78,7 +78,12 @@
 #    Ip 0.121 kg m^2, It 0.195 kg m^2 about its mass centre, rim speed 262 m/s and
 #    about 265 kJ at 20,000 rpm. The bearing targets and motor magnets on its bore
 #    are lumped into this one equivalent material (E 60 GPa axial, G 5 GPa, 1600
-#    kg/m^3); its own first bending mode is at 2.9 kHz, so E and G hardly matter.
+#    kg/m^3). E and G do not touch the published frequencies (rigid-body and stator
+#    modes), but they set the rotor's own bending modes, 2.7-3.2 kHz in the closed
+#    loop (shear-dominated on this short, thick tube: G decides them), and those are
+#    the modes the controller's high-frequency gain reaches (studies/
+#    flywheel_baseline.yaml). The paper gives no rotor data to check them against:
+#    G = 5 GPa is a representative in-plane shear modulus of a carbon/epoxy rim.
 #  - Stator: a steel spindle, OD 78.9 mm, ID 48.9 mm, 490 mm long, carrying rigid
 #    steel annuli (disks): the AMB stator stacks at nodes 16 and 51 (OD 212 mm,
 #    30 mm wide, 7.2 kg each), the motor-generator stator at node 33 (60 mm, 14.3 kg)
@@ -100,9 +105,17 @@
 #    (about 2 % on the 5.7 Hz assembly tilt). Without them those modes are
 #    undamped, and the closed loop's slight phase lag at low frequency (the
 #    integrator) and the tracking notches sweeping through them turn them
-#    marginally unstable (studies/flywheel_baseline.yaml). The spinning rotor
-#    has none: its internal damping would need the rotating-frame circulatory
-#    term.
+#    marginally unstable (studies/flywheel_baseline.yaml).
+#  - Rotor material damping (rotating, with its circulatory term; rotor/rotor_model.h):
+#    loss factor 0.01 taken as stiffness-proportional viscous damping at 2.9 kHz, the
+#    rotor's own first bending (damping ratio 0.5 % there, rising with frequency,
+#    none on rigid-body motion). Carbon/epoxy laminates have loss factors of about
+#    0.2-2 % (fibre- to matrix-dominated); the bonded bearing targets and magnet
+#    segments of the rim add joint damping: 1 % is a middle value, not a measured one.
+#    It decides the rotor's bending modes at 2.7-3.2 kHz and above, which the
+#    controller's high-frequency gain reaches; above the first critical speed of a
+#    mode the same damping drives its forward whirl towards instability (the
+#    circulatory term), which the closed-loop verdict includes.
 #  - Total mass 90 kg. The mesh (5-10 mm elements on 79-420 mm tubes) is set by the
 #    paper's node numbers; ambsynth warns about short elements, which is expected.
 name: flywheel137
@@ -127,6 +140,7 @@ bodies:
   - name: rotor
     spinning: true
     mass: lumped
+    damping: {loss_factor: 0.01, at: 2.9 kHz}  # rotating material damping (see header)
     z0: 33.5 mm
     sections:
       - {length: 46.5 mm, outer_diameter: 250.4 mm, inner_diameter: 214.9 mm, material: cfrp, elements: 9}   # 72-81

@@ -204,7 +204,7 @@ UcsResult UcsMap(const RotorModel& model, const UcsOptions& options) {
     ModalOptions mo;
     mo.modes = options.modes > 0 ? options.modes : 200;
     mo.refine = false;
-    ModalSolver solver(model, mo, K, Czero);
+    ModalSolver solver(model, mo, K, Czero, SparseMatrixD());
     if (!solver.ok()) {
       out.skipped.emplace_back(k, solver.message());
       continue;

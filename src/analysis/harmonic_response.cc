@@ -21,6 +21,54 @@ double Major(cd X, cd Y) {
 }
 }  // namespace
 
+HarmonicSummary SummariseHarmonic(const HarmonicResponseResult& r,
+                                  const std::vector<double>& speeds) {
+  HarmonicSummary h;
+  h.speeds = static_cast<int>(speeds.size());
+  std::set<double> invalid;
+  for (const auto& v : r.voltage)
+    if (!v.valid) invalid.insert(v.speed);
+  h.invalid_speeds = static_cast<int>(invalid.size());
+  for (const auto& v : r.voltage) {
+    if (!v.valid) continue;
+    h.voltage_peak_max = std::max(h.voltage_peak_max, v.peak);
+    if (std::isfinite(v.margin) && v.margin < h.voltage_margin_min) {
+      h.voltage_margin_min = v.margin;
+      h.voltage_margin_speed = v.speed;
+      h.voltage_margin_at = v.bearing + "." + v.axis;
+    }
+  }
+  for (const auto& c : r.current) {
+    if (!c.valid) continue;
+    h.current_peak_max = std::max(h.current_peak_max, c.peak_current);
+    if (c.current_limit > 0)
+      h.current_margin_min = std::min(h.current_margin_min, c.current_margin);
+    if (c.load_capacity > 0 && std::isfinite(c.load_capacity))
+      h.force_demand_ratio_max =
+          std::max(h.force_demand_ratio_max, c.force_demand / c.load_capacity);
+  }
+  for (const auto& d : r.displacement)
+    if (d.valid && std::isfinite(d.ratio)) {
+      h.displacement_ratio_max = std::max(h.displacement_ratio_max, d.ratio);
+      h.displacement_zone_worst = std::max(h.displacement_zone_worst, d.zone);
+    }
+  return h;
+}
+
+void MarkInvalidSpeeds(HarmonicResponseResult* r,
+                       const std::vector<std::pair<double, bool>>& stable_at) {
+  const auto bad = [&](double w) {
+    for (const auto& [s, ok] : stable_at)
+      if (s == w && !ok) return true;
+    return false;
+  };
+  for (auto& x : r->rows) x.valid = !bad(x.speed);
+  for (auto& x : r->waterfall) x.valid = !bad(x.speed);
+  for (auto& x : r->voltage) x.valid = !bad(x.speed);
+  for (auto& x : r->current) x.valid = !bad(x.speed);
+  for (auto& x : r->displacement) x.valid = !bad(x.speed);
+}
+
 std::string DisplacementZone(double ratio, const std::array<double, 3>& z) {
   if (ratio < z[0]) return "A";
   if (ratio < z[1]) return "B";
@@ -91,8 +139,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
   };
 
   for (double w : opt.speeds) {
-    const ClosedLoopBlocks blocks = AssembleClosedLoop(def, w);
-    HarmonicSolver solver(blocks);
+    const ClosedLoopBlocks blocks = AssembleClosedLoop(def, w, ControllerForm::kOpen);
+    HarmonicSolver solver(def, blocks);
     std::map<int, Eigen::VectorXcd> total;  // harmonic -> combined outputs
     for (int h : harmonics) {
       std::vector<int> which;

@@ -123,7 +123,7 @@ void NormaliseShape(Eigen::VectorXcd* v) {
 struct ModalSolver::Refiner {
   const SparseMatrixD& M;
   SparseMatrixD D;
-  const SparseMatrixD& K;
+  const SparseMatrixD& K;  // K + Omega Kc at the speed of the solve
   double nM, nD, nK;
 
   double BackwardError(cd lambda, const Eigen::VectorXcd& v) const {
@@ -174,18 +174,26 @@ struct ModalSolver::Refiner {
 
 ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options)
     : model_(model), options_(options) {
-  Build(model.K(), model.C());
+  Build(model.K(), model.C(), model.Kc());
 }
 
 ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options,
                          const SparseMatrixD& K_full, const SparseMatrixD& C_full)
     : model_(model), options_(options) {
-  Build(K_full, C_full);
+  Build(K_full, C_full, model.Kc());
+}
+
+ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options,
+                         const SparseMatrixD& K_full, const SparseMatrixD& C_full,
+                         const SparseMatrixD& Kc_full)
+    : model_(model), options_(options) {
+  Build(K_full, C_full, Kc_full);
 }
 
 ModalSolver::~ModalSolver() = default;
 
-void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full) {
+void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full,
+                        const SparseMatrixD& Kc_full) {
   {
     double sum = 0.0;
     int count = 0;
@@ -201,6 +209,9 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   Kf_ = model_.Restrict(K_full);
   Cf_ = model_.Restrict(C_full);
   Gf_ = model_.Restrict(model_.G());
+  // Kcf_ stays empty without circulatory entries: such models skip the extra
+  // terms and their results stay bit-identical.
+  if (Kc_full.nonZeros() > 0) Kcf_ = model_.Restrict(Kc_full);
   norm_M_ = OneNorm(Mf_);
   norm_K_ = OneNorm(Kf_);
   norm_C_ = OneNorm(Cf_);
@@ -292,6 +303,7 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   Kr_ = P.transpose() * (Kskew * P);
   for (int k = 0; k < n_; ++k) Kr_(k, k) += omega2_(k);
   Gr_ = P.transpose() * (Gf_ * P);
+  if (Kcf_.size() > 0) Kcr_ = P.transpose() * (Kcf_ * P);
 }
 
 Eigen::VectorXcd ModalSolver::ReducedEigenvalues(double omega, int m) const {
@@ -301,7 +313,12 @@ Eigen::VectorXcd ModalSolver::ReducedEigenvalues(double omega, int m) const {
     S(k) = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
     A(k, m + k) = S(k);
   }
-  A.bottomLeftCorner(m, m) = -Kr_.topLeftCorner(m, m) * S.cwiseInverse().asDiagonal();
+  if (Kcr_.size() > 0) {
+    A.bottomLeftCorner(m, m) = -(Kr_.topLeftCorner(m, m) + omega * Kcr_.topLeftCorner(m, m)) *
+                               S.cwiseInverse().asDiagonal();
+  } else {
+    A.bottomLeftCorner(m, m) = -Kr_.topLeftCorner(m, m) * S.cwiseInverse().asDiagonal();
+  }
   A.bottomRightCorner(m, m) = -(Cr_.topLeftCorner(m, m) + omega * Gr_.topLeftCorner(m, m));
   return GeneralEigen(A, false).values;
 }
@@ -323,7 +340,11 @@ ModalResult ModalSolver::Solve(double omega) const {
     S(k) = std::sqrt(std::max(std::abs(omega2_(k)), shift_));
     A(k, m + k) = S(k);
   }
-  A.bottomLeftCorner(m, m) = -Kr_ * S.cwiseInverse().asDiagonal();
+  if (Kcr_.size() > 0) {
+    A.bottomLeftCorner(m, m) = -(Kr_ + omega * Kcr_) * S.cwiseInverse().asDiagonal();
+  } else {
+    A.bottomLeftCorner(m, m) = -Kr_ * S.cwiseInverse().asDiagonal();
+  }
   A.bottomRightCorner(m, m) = -(Cr_ + omega * Gr_);
   GeneralEigenResult eig = GeneralEigen(A, true);
   if (eig.info != 0) {
@@ -337,8 +358,12 @@ ModalResult ModalSolver::Solve(double omega) const {
   Eigen::VectorXcd coarse;
   if (n_check_ < n_) coarse = ReducedEigenvalues(omega, n_check_);
 
-  Refiner refiner{Mf_,    Cf_ + omega * Gf_, Kf_, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
-                  norm_K_};
+  SparseMatrixD K_speed;  // K + Omega Kc, only when there is a Kc
+  if (Kcf_.size() > 0) K_speed = Kf_ + omega * Kcf_;
+  const SparseMatrixD& Kw = Kcf_.size() > 0 ? K_speed : Kf_;
+  const double norm_Kw = Kcf_.size() > 0 ? OneNorm(K_speed) : norm_K_;
+  Refiner refiner{Mf_,    Cf_ + omega * Gf_, Kw, norm_M_, norm_C_ + std::abs(omega) * norm_G_,
+                  norm_Kw};
   const Eigen::MatrixXd P = phi_.leftCols(m);
   // Rigid-body (zero) eigenvalues form Jordan blocks that rounding splits into
   // +-delta, real or imaginary, delta ~ sqrt(eps ||A||). Below `zero_tol` an

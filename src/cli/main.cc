@@ -138,6 +138,13 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   RunResults res = RunAnalyses(st);
   for (const auto& w : res.warnings) spdlog::warn("{}", w);
   WriteRunDirectory(out, st, res, info);
+  // The verdict, one line per analysis that matters (errors in red).
+  for (const auto& line : VerdictLines(st, res)) {
+    if (line.ok)
+      spdlog::info("{}", line.text);
+    else
+      spdlog::error("{}", line.text);
+  }
   if (res.retained_modes > 0) {
     spdlog::info("{} nodes, {} DOF; {} retained modes; max backward error {:.2e}; {:.2f} s",
                  res.model->nodes(), res.model->dof(), res.retained_modes, res.max_backward_error,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ambsynth/control/blocks.h"
+#include "ambsynth/control/digital.h"
 
 namespace ambsynth {
 
@@ -34,6 +35,48 @@ std::string NotchName(const NotchSpec& n, size_t i) {
 
 [[noreturn]] void Bad(const char* field, const std::string& why) {
   throw std::invalid_argument(fmt::format("{}: {}", field, why));
+}
+
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+
+std::string FormatHz(double hz) {
+  if (std::abs(hz) >= 1e3) return fmt::format("{:.3g} kHz", hz / 1e3);
+  return fmt::format("{:.3g} Hz", hz);
+}
+
+void CheckAntiAlias(const DigitalSpec& d) {
+  if (d.anti_alias_order != 1 && d.anti_alias_order != 2)
+    Bad("anti_alias_order", fmt::format("must be 1 or 2 (got {})", d.anti_alias_order));
+  if (d.anti_alias_hz != 0 && (!(d.anti_alias_hz > 0) || !std::isfinite(d.anti_alias_hz)))
+    Bad("anti_alias_hz", fmt::format("the anti-alias corner must be positive and finite (or 0 "
+                                     "for none; got {} Hz)",
+                                     d.anti_alias_hz));
+}
+
+void CheckDigital(const ControllerSpec& spec) {
+  const DigitalSpec& d = spec.digital;
+  if (!(d.sample_rate_hz >= 0) || !std::isfinite(d.sample_rate_hz))
+    Bad("sample_rate",
+        fmt::format("must be >= 0 and finite (0: analog; got {} Hz)", d.sample_rate_hz));
+  if (!d.enabled()) return;
+  if (!(d.computation_delay >= 0) || !std::isfinite(d.computation_delay))
+    Bad("computation_delay", fmt::format("must be >= 0 (got {:g} s)", d.computation_delay));
+  CheckAntiAlias(d);
+  if (spec.delay != 0)
+    Bad("delay",
+        "a Pade delay block is not allowed in a digital controller (the digital "
+        "chain's delay is digital.computation_delay)");
+  // Tracking notches are left to NyquistWarnings: they cross Nyquist only at some speeds.
+  std::optional<ControllerCorner> top;
+  for (const ControllerCorner& c : ControllerCorners(spec, std::nullopt))
+    if (!top || c.w > top->w) top = c;
+  if (top && d.sample_rate_hz < 2.0 * top->w / kTwoPi)
+    Bad("sample_rate",
+        fmt::format("{} is below twice the highest controller corner ({} at {}); the Nyquist "
+                    "frequency (half the sample rate) must not lie below a fixed corner: use at "
+                    "least {}",
+                    FormatHz(d.sample_rate_hz), top->block, FormatHz(top->w / kTwoPi),
+                    FormatHz(2.0 * top->w / kTwoPi)));
 }
 
 StateSpace Negated(StateSpace g) {
@@ -109,6 +152,13 @@ void CheckController(const ControllerSpec& spec) {
     LowPassBlock(spec.lowpass, spec.lowpass_order);
   }
   if (spec.delay != 0) PadeDelay(spec.delay, spec.delay_order);
+  CheckDigital(spec);
+}
+
+StateSpace AntiAliasFilter(const DigitalSpec& d) {
+  if (!d.enabled() || d.anti_alias_hz == 0) return StaticGain(1.0);
+  CheckAntiAlias(d);
+  return LowPassBlock(kTwoPi * d.anti_alias_hz, d.anti_alias_order);
 }
 
 StateSpace RealizeController(const ControllerSpec& spec, double omega) {

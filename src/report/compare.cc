@@ -25,11 +25,11 @@ using rundir::JNum;
 
 std::string MetricDirection(const std::string& metric) {
   static const std::set<std::string> lower = {
-      "voltage.peak_max_V",         "sensitivity.peak_max",
-      "displacement.ratio_max",     "stability.spectral_abscissa_max_per_s",
-      "actuator.copper_loss_W",     "current.peak_max_A",
-      "force.demand_ratio_max",     "stability.unstable_above_band_max",
-      "stability.ks_abscissa_per_s"};
+      "voltage.peak_max_V",        "sensitivity.peak_max",
+      "displacement.ratio_max",    "stability.spectral_abscissa_max_per_s",
+      "actuator.copper_loss_W",    "current.peak_max_A",
+      "force.demand_ratio_max",    "stability.unstable_modes_max",
+      "stability.unstable_speeds", "stability.ks_abscissa_per_s"};
   static const std::set<std::string> higher = {
       "stability.min_damping_ratio",   "voltage.margin_min", "stability.max_stable_freq_hz",
       "actuator.load_capacity_N",      "stability.stable",   "current.margin_min",

@@ -40,8 +40,10 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
                                MakeClosedLoopOptions(study));
   if (!solver.ok())
     throw std::runtime_error("export: closed-loop basis failed: " + solver.message());
+  const AnalysedLoop an = solver.Analysed(speed);
+  const ClosedLoopModalResult verdict = solver.Solve(speed);
   Eigen::MatrixXd Br, Cr, Dr, T;
-  const Eigen::MatrixXd Ar = solver.ReducedMatrix(speed, 0, &Br, &Cr, &Dr, &T);
+  const Eigen::MatrixXd Ar = an.T > 0 ? an.A : solver.ReducedMatrix(speed, 0, &Br, &Cr, &Dr, &T);
 
   WriteStaged(dir, [&](const std::string& stage_dir) {
     const fs::path stage(stage_dir);
@@ -59,30 +61,45 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
     j["outputs"] = Signals(d.outputs);
     std::ofstream((stage / "index.json").string()) << j.dump(1) << '\n';
 
-    WriteMatrixMarket((stage / "analysis" / "A.mtx").string(), Sparse(Ar));
-    WriteMatrixMarket((stage / "analysis" / "B.mtx").string(), Sparse(Br));
-    WriteMatrixMarket((stage / "analysis" / "C.mtx").string(), Sparse(Cr));
-    WriteMatrixMarket((stage / "analysis" / "D.mtx").string(), Sparse(Dr));
-    WriteMatrixMarket((stage / "analysis" / "T.mtx").string(), Sparse(T));
-    const int m = solver.retained_modes();
-    std::vector<SignalInfo> rs;
-    for (int k = 0; k < m; ++k)
-      rs.push_back({fmt::format("eta_scaled{}", k), "m*kg^0.5/s", "structure.modal"});
-    for (int k = 0; k < m; ++k)
-      rs.push_back({fmt::format("eta_rate{}", k), "m*kg^0.5/s", "structure.modal"});
-    for (const auto& s : blocks.w_states) rs.push_back(s);
     nlohmann::json ja;
     ja["study"] = study.name;
     ja["speed_rpm"] = RadPerSecToRpm(speed);
-    ja["form"] =
-        "x_r' = A x_r + B u, y = C x_r + D u; x_full ~= T x_r with x_r = [S eta; eta'; w], q = Phi "
-        "eta "
-        "(Phi the M-orthonormal basis of the structure with nominal bearing stiffness)";
-    ja["retained_modes"] = m;
-    ja["states"] = Signals(rs);
-    ja["inputs"] = Signals(d.inputs);
-    ja["outputs"] = Signals(d.outputs);
+    ja["retained_modes"] = solver.retained_modes();
+    WriteMatrixMarket((stage / "analysis" / "A.mtx").string(), Sparse(Ar));
+    if (an.T > 0) {
+      // The sampled-data loop the verdict is taken from (inject -> ctrl_in).
+      WriteMatrixMarket((stage / "analysis" / "B.mtx").string(), Sparse(an.B));
+      WriteMatrixMarket((stage / "analysis" / "C.mtx").string(), Sparse(an.C));
+      WriteMatrixMarket((stage / "analysis" / "D.mtx").string(), Sparse(an.D));
+      ja["form"] =
+          "x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k] (sample period sample_period_s): the "
+          "reduced plant [S eta; eta'; w] sampled with its zero-order hold and delays, the delay "
+          "lines and the discrete controllers; eigenvalues z give lambda = ln(z) / T";
+      ja["sample_period_s"] = an.T;
+      ja["states"] = Signals(an.states);
+      ja["inputs"] = Signals(an.inputs);
+      ja["outputs"] = Signals(an.outputs);
+    } else {
+      WriteMatrixMarket((stage / "analysis" / "B.mtx").string(), Sparse(Br));
+      WriteMatrixMarket((stage / "analysis" / "C.mtx").string(), Sparse(Cr));
+      WriteMatrixMarket((stage / "analysis" / "D.mtx").string(), Sparse(Dr));
+      WriteMatrixMarket((stage / "analysis" / "T.mtx").string(), Sparse(T));
+      ja["form"] =
+          "x_r' = A x_r + B u, y = C x_r + D u; x_full ~= T x_r with x_r = [S eta; eta'; w], q = "
+          "Phi eta (Phi the M-orthonormal basis of the structure with nominal bearing stiffness)";
+      ja["states"] = Signals(an.states);
+      ja["inputs"] = Signals(d.inputs);
+      ja["outputs"] = Signals(d.outputs);
+    }
+    ja["stable"] = verdict.stability.stable;
+    ja["unstable_modes"] = verdict.stability.unstable_modes;
+    ja["modes_file"] = "modes.csv: the verdict's modes at this speed (imag >= 0)";
     std::ofstream((stage / "analysis" / "index.json").string()) << ja.dump(1) << '\n';
+    std::ofstream modes((stage / "analysis" / "modes.csv").string());
+    modes << "real_per_s,imag_rad_per_s,freq_hz,damping_ratio,label,unstable\n";
+    for (const Mode& m : verdict.modal.modes)
+      modes << fmt::format("{:.17g},{:.17g},{:.10g},{:.10g},{},{}\n", m.lambda.real(),
+                           m.lambda.imag(), m.freq_hz, m.damping_ratio, m.label, m.unstable);
   });
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -175,10 +176,11 @@ std::string ControllerChain(const json& c) {
   if (c.contains("leads"))
     for (const auto& l : c["leads"])
       parts.push_back(fmt::format(
-          "lead ({}zero {} Hz, pole {} Hz, gain {})",
+          "lead ({}zero {} Hz, pole {} Hz, gain {}{})",
           l.contains("centre_hz") ? fmt::format("centre {} Hz, ", Fmt(Get(l, "centre_hz")))
                                   : std::string(),
-          Fmt(Get(l, "zero_hz")), Fmt(Get(l, "pole_hz")), Fmt(Get(l, "gain"))));
+          Fmt(Get(l, "zero_hz")), Fmt(Get(l, "pole_hz")), Fmt(Get(l, "gain")),
+          l.value("gain_as", std::string()) == "dB" ? ", given in dB" : ""));
   if (c.contains("notches"))
     for (const auto& n : c["notches"]) {
       std::string s = "notch " + HtmlEscape(n.value("name", std::string()));
@@ -199,6 +201,16 @@ std::string ControllerChain(const json& c) {
                                 Fmt(Get(c, "delay_order"))));
   std::string out;
   for (const auto& p : parts) out += (out.empty() ? "" : " &rarr; ") + p;
+  if (c.contains("digital") && Get(c, "digital.sample_rate_hz") > 0)
+    out += fmt::format(
+        "<br>digital: {} Hz, every block Tustin{}; computation delay {} s{}",
+        Fmt(Get(c, "digital.sample_rate_hz")),
+        c["digital"].value("prewarp", true) ? " (prewarped at its corner)" : "",
+        Fmt(Get(c, "digital.computation_delay_s")),
+        Get(c, "digital.anti_alias_hz") > 0
+            ? fmt::format("; anti-alias {} Hz (order {})", Fmt(Get(c, "digital.anti_alias_hz")),
+                          Fmt(Get(c, "digital.anti_alias_order")))
+            : std::string());
   return out;
 }
 
@@ -318,31 +330,74 @@ std::string KeyResults(const json& s) {
   };
   if (s.contains("stability")) {
     const bool stable = Get(s, "stability.stable") == 1.0;
-    h += Row("closed loop", verdict(stable, stable ? "stable at every speed" : "UNSTABLE"), false);
+    const json& st = s["stability"];
+    std::string text;
+    if (stable) {
+      text = "stable at every speed (every retained mode)";
+    } else {
+      text = fmt::format("UNSTABLE at {} speed(s), up to {} unstable mode(s)",
+                         Fmt(Get(s, "stability.unstable_speeds")),
+                         Fmt(Get(s, "stability.unstable_modes_max")));
+      if (st.contains("worst_mode"))
+        text += fmt::format("; worst {} Hz ({}) at {} rpm", Fmt(Get(st, "worst_mode.freq_hz")),
+                            HtmlEscape(st["worst_mode"].value("label", std::string())),
+                            Fmt(Get(st, "worst_mode.speed_rpm")));
+    }
+    h += Row("closed loop", verdict(stable, text), false);
     h += Row("minimum damping ratio (-)", Fmt(Get(s, "stability.min_damping_ratio")));
     h += Row("worst spectral abscissa (1/s)", Fmt(Get(s, "stability.spectral_abscissa_max_per_s")));
     h += Row("highest stable modal frequency (Hz, lowest over speeds)",
              Fmt(Get(s, "stability.max_stable_freq_hz")));
-    h += Row("stability band (Hz)", Fmt(Get(s, "stability.band_hz")));
+    if (Get(s, "stability.excluded_max") > 0)
+      h += Row("modes excluded as gain-stabilised (most at one speed)",
+               Fmt(Get(s, "stability.excluded_max")) + " (listed under Stability)", false);
+    if (st.value("verdict_converged", true) == false)
+      h += Row("convergence in the modes", verdict(false, "the verdict changes with the modes"),
+               false);
   }
   if (s.contains("sensitivity")) {
-    const std::string zone = s["sensitivity"].value("zone_worst", std::string("?"));
-    h +=
-        Row("sensitivity peak (-) / ISO 14839-3 zone",
-            Fmt(Get(s, "sensitivity.peak_max")) + " / " + verdict(zone == "A" || zone == "B", zone),
-            true);
+    if (s["sensitivity"].value("valid", true)) {
+      const std::string zone = s["sensitivity"].value("zone_worst", std::string("?"));
+      h += Row(
+          "sensitivity peak (-) / ISO 14839-3 zone",
+          Fmt(Get(s, "sensitivity.peak_max")) + " / " + verdict(zone == "A" || zone == "B", zone),
+          true);
+    } else {
+      h += Row("sensitivity / ISO 14839-3 zone",
+               verdict(false, "not applicable: the loop is unstable"), false);
+    }
   }
+  if (s.contains("margins") && s["margins"].value("valid", false) &&
+      s["margins"].contains("axes")) {
+    double pm = std::numeric_limits<double>::infinity(), dm = pm;
+    for (const auto& a : s["margins"]["axes"]) {
+      if (a["phase_margin_min_deg"].is_number()) pm = std::min(pm, Get(a, "phase_margin_min_deg"));
+      if (a["disk_margin"].is_number()) dm = std::min(dm, Get(a, "disk_margin"));
+    }
+    if (std::isfinite(pm)) h += Row("smallest phase margin (deg, any gain crossing)", Fmt(pm));
+    if (std::isfinite(dm)) h += Row("smallest disk margin (-)", Fmt(dm));
+  }
+  const bool steady =
+      !s.contains("harmonic_response") || Get(s, "harmonic_response.invalid_speeds") == 0.0;
+  const bool none = s.contains("harmonic_response") && Get(s, "harmonic_response.invalid_speeds") ==
+                                                           Get(s, "harmonic_response.speeds");
   if (s.contains("voltage")) {
-    const double mm = Get(s, "voltage.margin_min");
-    h += Row("peak coil voltage (V)", Fmt(Get(s, "voltage.peak_max_V")));
-    h += Row("smallest voltage margin (-)",
-             std::isfinite(mm) ? verdict(mm > 0, Fmt(mm)) : std::string("&ndash;"));
+    if (none) {
+      h += Row("coil voltage, current, orbit",
+               verdict(false, "no steady state at any speed (the loop is unstable)"), false);
+    } else {
+      const double mm = Get(s, "voltage.margin_min");
+      const std::string part = steady ? std::string() : " (stable speeds only)";
+      h += Row("peak coil voltage (V)" + part, Fmt(Get(s, "voltage.peak_max_V")));
+      h += Row("smallest voltage margin (-)" + part,
+               std::isfinite(mm) ? verdict(mm > 0 && steady, Fmt(mm)) : std::string("&ndash;"));
+    }
   }
-  if (s.contains("displacement")) {
+  if (s.contains("displacement") && !none) {
     const std::string zone = s["displacement"].value("zone_worst", std::string("?"));
-    h += Row(
-        "displacement / clearance (-) / ISO 14839-2 zone",
-        Fmt(Get(s, "displacement.ratio_max")) + " / " + verdict(zone == "A" || zone == "B", zone));
+    h += Row("displacement / clearance (-) / ISO 14839-2 zone",
+             Fmt(Get(s, "displacement.ratio_max")) + " / " +
+                 verdict((zone == "A" || zone == "B") && steady, zone));
   }
   if (s.contains("critical_speeds") && s["critical_speeds"].is_array()) {
     std::string cs;
@@ -657,18 +712,55 @@ std::string BuildRunReportHtml(const std::string& dir) {
       data["critical"] = Columns(rundir::ReadCsv(dir, "critical_speeds.csv"),
                                  {"harmonic", "mode", "speed_rpm", "freq_hz", "whirl"});
     if (open) h += "<h3>Open loop (bearings as springs)</h3>\n" + plot("plot-campbell-open");
-    if (closed) h += "<h3>Closed loop</h3>\n" + plot("plot-campbell-closed");
+    if (closed) {
+      const double band = Get(s, "stability.band_hz");
+      if (std::isfinite(band) && band > 0) data["campbell_band_hz"] = band;
+      h += "<h3>Closed loop</h3>\n<p class=\"note\">Every retained mode; the view opens on the " +
+           Fmt(band) +
+           " Hz band of the controller's poles and zeros (double-click the plot for all).</p>\n" +
+           plot("plot-campbell-closed");
+    }
     sections.push_back({"sec-campbell", "Campbell diagrams", h});
   }
   if (Has(dir, "stability.csv")) {
     const CsvTable t = rundir::ReadCsv(dir, "stability.csv");
     data["stability"] = Columns(t, t.header);
-    std::string h = fmt::format(
-        "<p class=\"note\">Per speed, over the closed-loop modes in the {} Hz band: the largest "
-        "real part (stable below 0), the smallest damping ratio, and the highest stable modal "
-        "frequency (the largest frequency of a stable mode below the lowest unstable one). Red "
-        "markers: unstable speeds.</p>\n",
-        Fmt(Get(s, "stability.band_hz")));
+    std::string h =
+        "<p class=\"note\">Per speed, over every retained closed-loop mode (except exclusions "
+        "shown to be gain-stabilised, listed below): the largest real part (stable below 0), the "
+        "smallest damping ratio, and the highest stable modal frequency (the largest frequency of "
+        "a stable mode below the lowest unstable one). Red markers: unstable speeds. "
+        "closed_loop_modes.csv has every mode with its loop-gain peak |L| and whether it is gain- "
+        "or phase-stabilised.</p>\n";
+    if (s.contains("stability") && s["stability"].contains("exclusions")) {
+      for (const auto& e : s["stability"]["exclusions"]) {
+        h += fmt::format(
+            "<h3>Exclusion: {}</h3>\n<p class=\"note\">Modes from {} Hz{}{}; taken out only when "
+            "|L| stays below {} dB around them. {} excluded, {} refused (kept in the "
+            "verdict).</p>\n",
+            JsonText(e.value("reason", json())), Fmt(Get(e, "above_hz")),
+            e.contains("below_hz") ? " to " + Fmt(Get(e, "below_hz")) + " Hz" : std::string(),
+            e.contains("label") ? ", label " + JsonText(e["label"]) : std::string(),
+            Fmt(Get(e, "max_loop_gain_db")), e["excluded"].size(), e["refused"].size());
+        std::string rows;
+        size_t shown = 0;
+        for (const char* kind : {"refused", "excluded"})
+          for (const auto& m : e[kind]) {
+            if (++shown > 200) break;
+            rows += fmt::format(
+                "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td "
+                "class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
+                kind, Fmt(Get(m, "speed_rpm")), Fmt(Get(m, "freq_hz")),
+                Fmt(Get(m, "damping_ratio")), Fmt(Get(m, "loop_gain_peak_db")),
+                HtmlEscape(m.value("label", std::string())),
+                m.value("unstable", false) ? "<span class=\"bad\">unstable</span>" : "stable");
+          }
+        if (!rows.empty())
+          h += "<table><tr><th></th><th>rpm</th><th>Hz</th><th>damping ratio</th><th>|L| peak "
+               "(dB)</th><th>label</th><th></th></tr>\n" +
+               rows + "</table>\n";
+      }
+    }
     sections.push_back(
         {"sec-stability", "Stability against speed", h + plot("plot-stability", true)});
   }
@@ -717,11 +809,38 @@ std::string BuildRunReportHtml(const std::string& dir) {
             Fmt(t.Num(r, t.Col("freq_hz"))), HtmlEscape(t.Str(r, t.Col("zone"))));
       peaks += "</table>\n";
     }
+    const bool valid = !s.contains("sensitivity") || s["sensitivity"].value("valid", true);
+    if (!valid)
+      peaks = "<p class=\"bad\">Not applicable: the loop is unstable at " +
+              JsonText(s["sensitivity"].value("not_applicable_at_rpm", json())) +
+              " rpm. The curves are drawn for diagnosis only; ISO 14839-3 zones and margins "
+              "need a stable loop.</p>\n" +
+              peaks;
+    if (valid && s.contains("margins") && s["margins"].contains("axes")) {
+      peaks +=
+          "<h3>Margins per axis</h3>\n<p class=\"note\">Other loops closed (margins.csv): the "
+          "smallest phase margin over the gain crossings, the gain margin nearest 0 dB over the "
+          "phase crossings (negative: a gain loss the loop around the negative stiffness "
+          "tolerates), and the balanced disk margin with the gain and phase variations it "
+          "guarantees together.</p>\n<table><tr><th>bearing</th><th>axis</th><th>phase margin "
+          "(deg)</th><th>gain margin (dB)</th><th>disk margin (-)</th><th>disk gain (&plusmn; "
+          "dB)</th><th>disk phase (&plusmn; deg)</th></tr>\n";
+      for (const auto& a : s["margins"]["axes"])
+        peaks += fmt::format(
+            "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td "
+            "class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+            JsonText(a.value("bearing", json())), JsonText(a.value("axis", json())),
+            Fmt(Get(a, "phase_margin_min_deg")), Fmt(Get(a, "gain_margin_min_db")),
+            Fmt(Get(a, "disk_margin")), Fmt(Get(a, "disk_gain_margin_db")),
+            Fmt(Get(a, "disk_phase_margin_deg")));
+      peaks += "</table>\n";
+    }
     sections.push_back(
         {"sec-sensitivity", "Sensitivity (ISO 14839-3)",
          fmt::format("<p class=\"note\">|S| = |1/(1+L)| at the controller input of each axis "
-                     "with the other loops closed, at {} rpm. Zones: A below 3 (9.5 dB), B below "
-                     "4 (12 dB), C below 5 (14 dB), D above.</p>\n",
+                     "with the other loops closed, at {} rpm; peaks refined on the full model. "
+                     "Zones: A below 3 (9.5 dB), B below 4 (12 dB), C below 5 (14 dB), D "
+                     "above.</p>\n",
                      Fmt(Get(s, "sensitivity.speed_rpm"))) +
              plot("plot-sensitivity") + peaks});
   }

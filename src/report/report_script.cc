@@ -96,8 +96,12 @@ function campbell(loop) {
       hovertemplate: "critical speed %{x:.0f} rpm (%{y:.1f} Hz)<br>%{text}<extra></extra>",
       marker: {symbol: "x", size: 11, color: "#d00000", line: {width: 1}}});
   }
+  // The closed loop retains modes far above the controller's band: open on the
+  // band (every controller pole and zero); a double click shows them all.
+  const ytop = loop === "closed" && D.campbell_band_hz ? Math.min(ymax * 1.05, D.campbell_band_hz)
+                                                       : ymax * 1.05;
   return [traces, base({xaxis: ax("spin speed (rpm)", {range: [0, xmax * 1.02]}),
-                        yaxis: ax("damped natural frequency (Hz)", {range: [0, ymax * 1.05]})})];
+                        yaxis: ax("damped natural frequency (Hz)", {range: [0, ytop]})})];
 }
 
 // ---- Stability against speed ---------------------------------------------------------

@@ -69,7 +69,10 @@ nlohmann::json ControllersJson(const Study& study) {
       nlohmann::json jl = {{"zero_hz", -z0 / kTwoPi},
                            {"pole_hz", -p0 / kTwoPi},
                            {"gain", by_centre ? l.gain : l.kld}};
-      if (by_centre) jl["centre_hz"] = l.centre / kTwoPi;
+      if (by_centre) {
+        jl["centre_hz"] = l.centre / kTwoPi;
+        jl["gain_as"] = l.gain_as == LeadGainAs::kDecibel ? "dB" : "ratio";  // gain: the ratio
+      }
       leads.push_back(jl);
     }
     jc["leads"] = leads;
@@ -91,9 +94,55 @@ nlohmann::json ControllersJson(const Study& study) {
     jc["lowpass_order"] = c.lowpass_order;
     jc["delay_s"] = c.delay;
     jc["delay_order"] = c.delay_order;
+    if (c.digital.enabled())
+      jc["digital"] = {{"sample_rate_hz", c.digital.sample_rate_hz},
+                       {"computation_delay_s", c.digital.computation_delay},
+                       {"prewarp", c.digital.prewarp},
+                       {"anti_alias_hz", c.digital.anti_alias_hz},
+                       {"anti_alias_order", c.digital.anti_alias_order}};
     out.push_back(jc);
   }
   return out;
+}
+
+// Every exclusion of the study with the modes it took out and those it
+// refused (frequency, damping, |L| there), over all closed-loop speeds.
+nlohmann::json ExclusionsJson(const RunResults& res) {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t e = 0; e < res.closed_loop_exclusions.size(); ++e) {
+    const ModeExclusion& ex = res.closed_loop_exclusions[e];
+    nlohmann::json excluded = nlohmann::json::array(), refused = nlohmann::json::array();
+    for (const auto& pt : res.closed_campbell.points)
+      for (const Mode& md : pt.modes) {
+        if (md.exclusion != static_cast<int>(e)) continue;
+        nlohmann::json jm = {
+            {"speed_rpm", RadPerSecToRpm(pt.speed)},
+            {"freq_hz", md.freq_hz},
+            {"damping_ratio", md.damping_ratio},
+            {"label", md.label},
+            {"unstable", md.unstable},
+            {"loop_gain_peak_db", std::isfinite(md.loop_gain_peak)
+                                      ? nlohmann::json(20.0 * std::log10(md.loop_gain_peak))
+                                      : nlohmann::json(nullptr)}};
+        (md.excluded ? excluded : refused).push_back(jm);
+      }
+    nlohmann::json je = {{"reason", ex.reason},
+                         {"above_hz", ex.above_hz},
+                         {"max_loop_gain_db", 20.0 * std::log10(ex.max_loop_gain)},
+                         {"excluded", excluded},
+                         {"refused", refused}};
+    if (ex.below_hz > 0) je["below_hz"] = ex.below_hz;
+    if (!ex.label.empty()) je["label"] = ex.label;
+    out.push_back(je);
+  }
+  return out;
+}
+
+std::vector<std::string> AxisNames(const Study& study) {
+  std::vector<std::string> names;
+  for (const auto& b : study.bearings)
+    for (const char* a : {"x", "y"}) names.push_back(b.name + "." + a);
+  return names;
 }
 
 }  // namespace
@@ -116,6 +165,88 @@ void WriteStaged(const std::string& dir,
     fs::remove_all(stage, ec);
     throw;
   }
+}
+
+std::vector<VerdictLine> VerdictLines(const Study& study, const RunResults& res) {
+  std::vector<VerdictLine> out;
+  if (study.closed_loop.enabled && !res.stability.empty()) {
+    const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+    const double lo = RadPerSecToRpm(res.closed_loop_speeds.front());
+    const double hi = RadPerSecToRpm(res.closed_loop_speeds.back());
+    std::string excl;
+    if (v.excluded_max > 0)
+      excl = fmt::format(", {} gain-stabilised mode(s) excluded (summary.json)", v.excluded_max);
+    if (v.stable)
+      out.push_back(
+          {true, fmt::format("closed loop: STABLE at every speed {:.0f}-{:.0f} rpm ({} "
+                             "speeds, every retained mode{}); least damped {:.1f} Hz "
+                             "({}), damping ratio {:.3g} % at {:.0f} rpm",
+                             lo, hi, v.speeds, excl, v.worst_freq_hz, v.worst_label,
+                             100.0 * v.worst_damping_ratio, RadPerSecToRpm(v.worst_speed))});
+    else
+      out.push_back(
+          {false,
+           fmt::format("closed loop: UNSTABLE at {} of {} speeds ({:.0f}-{:.0f} rpm), up to "
+                       "{} unstable mode(s) at one speed; worst {:.1f} Hz ({}), damping "
+                       "ratio {:.3g} % at {:.0f} rpm{}{}",
+                       v.unstable_speeds, v.speeds, RadPerSecToRpm(v.first_unstable_speed),
+                       RadPerSecToRpm(v.last_unstable_speed), v.unstable_modes_max, v.worst_freq_hz,
+                       v.worst_label, 100.0 * v.worst_damping_ratio, RadPerSecToRpm(v.worst_speed),
+                       v.unconverged_speeds > 0 ? "; verdict not converged in the modes" : "",
+                       excl)});
+  }
+  if (study.sensitivity.enabled) {
+    const SensitivitySummary ss = SummariseSensitivity(res.sensitivity_speed, res.sensitivity_peaks,
+                                                       res.sensitivity_speed_peaks);
+    if (ss.valid)
+      out.push_back({ss.zone_worst <= "B",
+                     fmt::format("sensitivity (ISO 14839-3): peak {:.2f} ({:.1f} dB), zone {} at "
+                                 "{:.0f} rpm",
+                                 ss.peak_max, 20.0 * std::log10(ss.peak_max), ss.zone_worst,
+                                 RadPerSecToRpm(ss.at_speed))});
+    else
+      out.push_back({false, "sensitivity (ISO 14839-3): not applicable: the loop is unstable at " +
+                                fmt::format("{:.0f} rpm", RadPerSecToRpm(ss.invalid_speeds[0]))});
+  }
+  if (study.harmonic_response.enabled && !res.harmonic.voltage.empty()) {
+    const HarmonicSummary h =
+        SummariseHarmonic(res.harmonic, study.harmonic_response.options.speeds);
+    double limit = 0.0;
+    for (const auto& v : res.harmonic.voltage) limit = std::max(limit, v.limit);
+    if (h.invalid_speeds == h.speeds) {
+      out.push_back({false,
+                     "coil voltage, current and orbit: no steady state at any speed (the "
+                     "loop is unstable): not reported"});
+      return out;
+    }
+    const std::string partial = h.complete()
+                                    ? std::string()
+                                    : fmt::format(
+                                          " (over the {} of {} speeds where the loop is stable; no "
+                                          "steady state at the others)",
+                                          h.speeds - h.invalid_speeds, h.speeds);
+    if (limit > 0)
+      out.push_back(
+          {h.complete() && h.voltage_margin_min >= 0,
+           fmt::format("coil voltage: peak {:.1f} V against the {:.0f} V amplifier "
+                       "(margin {:.0f} %) at {:.0f} rpm, {}{}",
+                       h.voltage_peak_max, limit, 100.0 * h.voltage_margin_min,
+                       RadPerSecToRpm(h.voltage_margin_speed), h.voltage_margin_at, partial)});
+    else
+      out.push_back({h.complete(), fmt::format("coil voltage: peak {:.1f} V (no amplifier limit "
+                                               "given){}",
+                                               h.voltage_peak_max, partial)});
+    if (std::isfinite(h.current_margin_min))
+      out.push_back({h.complete() && h.current_margin_min >= 0,
+                     fmt::format("coil current: peak {:.2f} A (bias + control), margin {:.0f} % "
+                                 "to the rating",
+                                 h.current_peak_max, 100.0 * h.current_margin_min)});
+    out.push_back({h.complete() && h.displacement_zone_worst <= "B",
+                   fmt::format("orbit: {:.0f} % of the catcher clearance at most, zone {} "
+                               "(ISO 14839-2)",
+                               100.0 * h.displacement_ratio_max, h.displacement_zone_worst)});
+  }
+  return out;
 }
 
 void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& res,
@@ -142,6 +273,8 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       parts.emplace_back(&res.closed_campbell, "closed");
       WriteCampbellCsv((stage / "campbell.csv").string(), parts);
       WriteStabilityCsv((stage / "stability.csv").string(), res.closed_loop_speeds, res.stability);
+      WriteClosedLoopModesCsv((stage / "closed_loop_modes.csv").string(), res.closed_campbell,
+                              AxisNames(study));
     }
     if (study.sensitivity.enabled) {
       WriteAxisResponseCsv((stage / "sensitivity.csv").string(), res.sensitivity);
@@ -151,6 +284,7 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
                                   res.sensitivity_speed_peaks);
       WriteAxisResponseCsv((stage / "bode_controller.csv").string(), res.controller_bode);
       WriteAxisResponseCsv((stage / "loop_gain.csv").string(), res.loop_gain);
+      WriteMarginsCsv((stage / "margins.csv").string(), res.margins, res.sensitivity_valid);
       WriteAxisResponseCsv((stage / "compliance.csv").string(), res.compliance);
     }
 
@@ -198,85 +332,99 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
     }
     if (!study.bearings.empty()) j["bearings"] = bearings;
     if (study.closed_loop.enabled) {
-      bool stable = true;
-      double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmax = zmin;
-      int above_max = 0;
-      double above_low = 0.0;
-      for (const auto& st : res.stability) {
-        above_max = std::max(above_max, st.unstable_above_band);
-        if (st.unstable_above_band > 0)
-          above_low = above_low > 0 ? std::min(above_low, st.lowest_unstable_above_band_hz)
-                                    : st.lowest_unstable_above_band_hz;
-        stable = stable && st.stable;
-        zmin = std::min(zmin, st.min_damping_ratio);
-        amax = std::max(amax, st.spectral_abscissa);
-        fmax = std::min(fmax, st.max_stable_freq_hz);
-      }
-      j["stability"] = {{"stable", stable},
-                        {"min_damping_ratio", zmin},
-                        {"spectral_abscissa_max_per_s", amax},
-                        {"max_stable_freq_hz", fmax},
-                        {"band_hz", res.closed_loop_band_hz},
-                        {"unstable_above_band_max", above_max},
-                        {"lowest_unstable_above_band_hz",
-                         above_low > 0 ? nlohmann::json(above_low) : nlohmann::json(nullptr)}};
+      const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+      j["stability"] = {
+          {"stable", v.stable},
+          {"verdict", "every retained mode at every speed, except justified exclusions"},
+          {"unstable_speeds", v.unstable_speeds},
+          {"unstable_speeds_rpm",
+           v.unstable_speeds > 0 ? nlohmann::json::array({RadPerSecToRpm(v.first_unstable_speed),
+                                                          RadPerSecToRpm(v.last_unstable_speed)})
+                                 : nlohmann::json(nullptr)},
+          {"unstable_modes_max", v.unstable_modes_max},
+          {"lowest_unstable_hz", v.lowest_unstable_hz > 0 ? nlohmann::json(v.lowest_unstable_hz)
+                                                          : nlohmann::json(nullptr)},
+          {"worst_mode",
+           {{"speed_rpm", RadPerSecToRpm(v.worst_speed)},
+            {"freq_hz", v.worst_freq_hz},
+            {"damping_ratio", v.worst_damping_ratio},
+            {"real_per_s", v.worst_real},
+            {"label", v.worst_label}}},
+          {"min_damping_ratio", v.min_damping_ratio},
+          {"spectral_abscissa_max_per_s", v.spectral_abscissa_max},
+          {"max_stable_freq_hz", v.max_stable_freq_hz},
+          {"band_hz", res.closed_loop_band_hz},
+          {"verdict_converged", v.unconverged_speeds == 0},
+          {"excluded_max", v.excluded_max},
+          {"refused_max", v.refused_max},
+          {"exclusions", ExclusionsJson(res)}};
       j["closed_loop"] = {{"states", res.closed_loop_states},
                           {"reduced_states", res.closed_loop_reduced_states},
                           {"retained_modes", res.closed_loop_modes},
                           {"check_modes", res.closed_loop_check_modes},
+                          {"check", "finer level: every retained eigenvalue matched"},
                           {"max_convergence_change", res.closed_loop_convergence},
                           {"max_backward_error", res.closed_loop_backward_error}};
       j["model"]["states"] = res.closed_loop_states;
     }
     if (study.sensitivity.enabled) {
-      double peak = 0.0;
-      std::string worst = "A";
-      double at = res.sensitivity_speed;
-      for (const auto& p : res.sensitivity_peaks) {
-        peak = std::max(peak, p.peak);
-        worst = std::max(worst, p.zone);
+      const SensitivitySummary ss = SummariseSensitivity(
+          res.sensitivity_speed, res.sensitivity_peaks, res.sensitivity_speed_peaks);
+      nlohmann::json speeds = nlohmann::json::array(), invalid = nlohmann::json::array();
+      for (const auto& sp : res.sensitivity_speed_peaks) speeds.push_back(RadPerSecToRpm(sp.first));
+      for (double w : ss.invalid_speeds) invalid.push_back(RadPerSecToRpm(w));
+      j["sensitivity"] = {
+          {"valid", ss.valid},
+          {"peak_max", ss.valid ? nlohmann::json(ss.peak_max) : nlohmann::json(nullptr)},
+          {"zone_worst", ss.valid ? ss.zone_worst : std::string("n/a")},
+          {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)},
+          {"peak_speeds_rpm", speeds},
+          {"peak_max_at_rpm", RadPerSecToRpm(ss.at_speed)},
+          {"not_applicable_at_rpm", invalid},
+          {"refined", "adaptive (grid maxima and lightly damped modes, golden section)"}};
+      if (!ss.valid)
+        j["sensitivity"]["note"] = "not applicable: the loop is unstable at the listed speeds";
+      nlohmann::json margins = nlohmann::json::array();
+      for (const auto& m : res.margins) {
+        const auto num = [](double v) {
+          return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+        };
+        margins.push_back({{"bearing", m.bearing},
+                           {"axis", m.axis},
+                           {"phase_margin_min_deg", num(m.min_phase_margin_deg)},
+                           {"gain_margin_min_db", num(m.min_gain_margin_db)},
+                           {"gain_crossings", m.gain_crossings.size()},
+                           {"disk_margin", num(m.disk_margin)},
+                           {"disk_gain_margin_db", num(m.disk_gain_margin_db)},
+                           {"disk_phase_margin_deg", num(m.disk_phase_margin_deg)}});
       }
-      nlohmann::json speeds = nlohmann::json::array();
-      for (const auto& [w, peaks] : res.sensitivity_speed_peaks) {
-        speeds.push_back(RadPerSecToRpm(w));
-        for (const auto& p : peaks) {
-          if (p.peak > peak) {
-            peak = p.peak;
-            at = w;
-          }
-          worst = std::max(worst, p.zone);
-        }
-      }
-      j["sensitivity"] = {{"peak_max", peak},
-                          {"zone_worst", worst},
-                          {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)},
-                          {"peak_speeds_rpm", speeds},
-                          {"peak_max_at_rpm", RadPerSecToRpm(at)}};
+      j["margins"] = {{"valid", res.sensitivity_valid},
+                      {"speed_rpm", RadPerSecToRpm(res.sensitivity_speed)},
+                      {"axes", margins}};
     }
     if (study.harmonic_response.enabled) {
-      double vmax = 0.0, mmin = std::numeric_limits<double>::infinity(), at = 0.0, rmax = 0.0;
-      std::string at_where, zone = "A";
-      for (const auto& v : res.harmonic.voltage) {
-        vmax = std::max(vmax, v.peak);
-        if (std::isfinite(v.margin) && v.margin < mmin) {
-          mmin = v.margin;
-          at = v.speed;
-          at_where = v.bearing + "." + v.axis;
-        }
-      }
-      for (const auto& d : res.harmonic.displacement)
-        if (std::isfinite(d.ratio)) {
-          rmax = std::max(rmax, d.ratio);
-          zone = std::max(zone, d.zone);
-        }
-      j["voltage"] = {
-          {"peak_max_V", vmax},
-          {"margin_min", std::isfinite(mmin) ? nlohmann::json(mmin) : nlohmann::json(nullptr)},
-          {"at_speed_rpm", RadPerSecToRpm(at)},
-          {"at", at_where}};
-      j["displacement"] = {{"ratio_max", rmax}, {"zone_worst", zone}};
-      j["harmonic_response"] = {{"speeds", study.harmonic_response.options.speeds.size()},
+      const HarmonicSummary h =
+          SummariseHarmonic(res.harmonic, study.harmonic_response.options.speeds);
+      const auto num = [](double v) {
+        return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      };
+      j["voltage"] = {{"peak_max_V", h.voltage_peak_max},
+                      {"margin_min", num(h.voltage_margin_min)},
+                      {"at_speed_rpm", RadPerSecToRpm(h.voltage_margin_speed)},
+                      {"at", h.voltage_margin_at},
+                      {"complete", h.complete()}};
+      j["current"] = {{"peak_max_A", h.current_peak_max},
+                      {"margin_min", num(h.current_margin_min)},
+                      {"force_demand_ratio_max", h.force_demand_ratio_max}};
+      j["displacement"] = {{"ratio_max", h.displacement_ratio_max},
+                           {"zone_worst", h.displacement_zone_worst}};
+      j["harmonic_response"] = {{"speeds", h.speeds},
+                                {"invalid_speeds", h.invalid_speeds},
                                 {"harmonics", res.harmonic.harmonics}};
+      if (!h.complete())
+        j["harmonic_response"]["note"] =
+            "no steady state where the loop is unstable: those speeds are left out of the worst "
+            "cases (valid = false in the tables)";
     }
     j["analyses"] = res.analyses;
     j["numerics"] = {{"retained_modes", res.retained_modes},

@@ -96,13 +96,53 @@ void WriteStabilityCsv(const std::string& path, const std::vector<double>& speed
   Csv csv(path);
   csv.Line(
       "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,max_stable_freq_hz,stable,"
-      "unstable_above_band,lowest_unstable_above_band_hz");
-  for (size_t i = 0; i < st.size(); ++i)
+      "unstable_modes,lowest_unstable_hz,worst_mode_hz,worst_mode_label,worst_damping_ratio,"
+      "retained_modes,excluded,excluded_unstable,refused,check_unstable_modes,verdict_converged,"
+      "max_convergence_change,undecided");
+  for (size_t i = 0; i < st.size(); ++i) {
+    const StabilityMetrics& s = st[i];
     csv.Line(fmt::format(
-        "{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(speeds[i])), G(st[i].spectral_abscissa),
-        G(st[i].min_damping_ratio), G(st[i].min_logdec), G(st[i].max_stable_freq_hz),
-        st[i].stable ? "true" : "false", st[i].unstable_above_band,
-        st[i].unstable_above_band > 0 ? G(st[i].lowest_unstable_above_band_hz) : std::string()));
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3e},{}",
+        G(RadPerSecToRpm(speeds[i])), G(s.spectral_abscissa), G(s.min_damping_ratio),
+        G(s.min_logdec), G(s.max_stable_freq_hz), s.stable ? "true" : "false", s.unstable_modes,
+        s.unstable_modes > 0 ? G(s.lowest_unstable_hz) : std::string(), G(s.worst_freq_hz),
+        s.worst_label, G(s.worst_damping_ratio), s.modes, s.excluded, s.excluded_unstable,
+        s.refused, s.check_unstable_modes, s.verdict_converged ? "true" : "false",
+        s.max_convergence_change, s.undecided));
+  }
+}
+
+void WriteClosedLoopModesCsv(const std::string& path, const CampbellResult& c,
+                             const std::vector<std::string>& axis_names) {
+  Csv csv(path);
+  csv.Line(
+      "speed_rpm,mode,freq_hz,damping_ratio,real_per_s,imag_rad_per_s,whirl,label,"
+      "structure_participation,loop_gain_peak,loop_gain_peak_db,loop_gain_peak_hz,"
+      "loop_gain_axis,stabilisation,unstable,exclusion,excluded,convergence_change,"
+      "backward_error");
+  for (size_t s = 0; s < c.points.size(); ++s)
+    for (size_t k = 0; k < c.points[s].modes.size(); ++k) {
+      const Mode& m = c.points[s].modes[k];
+      const bool has_gain = std::isfinite(m.loop_gain_peak);
+      const char* how = m.unstable               ? "unstable"
+                        : !has_gain              ? ""
+                        : m.loop_gain_peak < 1.0 ? "gain"
+                                                 : "phase";
+      csv.Line(fmt::format(
+          "{},{},{},{},{},{},{},{},{:.4f},{},{},{},{},{},{},{},{},{:.3e},{:.3e}",
+          G(RadPerSecToRpm(c.points[s].speed)), c.ids[s][k] + 1, G(m.freq_hz), G(m.damping_ratio),
+          G(m.lambda.real()), G(m.lambda.imag()), ToString(m.whirl), m.label,
+          m.structure_participation, has_gain ? G(m.loop_gain_peak) : std::string(),
+          has_gain ? G(20.0 * std::log10(m.loop_gain_peak)) : std::string(),
+          has_gain ? G(m.loop_gain_peak_hz) : std::string(),
+          m.loop_gain_axis >= 0 && m.loop_gain_axis < static_cast<int>(axis_names.size())
+              ? axis_names[static_cast<size_t>(m.loop_gain_axis)]
+              : std::string(),
+          how, m.unstable ? "true" : "false",
+          m.exclusion >= 0 ? std::to_string(m.exclusion + 1) : std::string(),
+          m.exclusion < 0 ? "" : (m.excluded ? "excluded" : "refused"), m.convergence_change,
+          m.backward_error));
+    }
 }
 
 void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& r) {
@@ -129,44 +169,48 @@ void WriteHarmonicResponseCsvs(const std::string& dir, const HarmonicResponseRes
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   {
     Csv csv(dir + "/harmonic_response.csv");
-    csv.Line("speed_rpm,source,harmonic,freq_hz,output,amplitude,phase_deg");
+    csv.Line("speed_rpm,source,harmonic,freq_hz,output,amplitude,phase_deg,valid");
     for (const auto& x : r.rows)
-      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.source, x.harmonic,
-                           G(x.freq_hz), x.output, G(std::abs(x.value)),
-                           G(std::arg(x.value) * kDeg)));
+      csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.source,
+                           x.harmonic, G(x.freq_hz), x.output, G(std::abs(x.value)),
+                           G(std::arg(x.value) * kDeg), x.valid));
   }
   {
     Csv csv(dir + "/waterfall.csv");
-    csv.Line("speed_rpm,bearing,axis,harmonic,freq_hz,coil_voltage_V");
+    csv.Line("speed_rpm,bearing,axis,harmonic,freq_hz,coil_voltage_V,valid");
     for (const auto& x : r.waterfall)
-      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
-                           x.harmonic, G(x.freq_hz), G(x.voltage)));
+      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
+                           x.harmonic, G(x.freq_hz), G(x.voltage), x.valid));
   }
   auto opt = [](double v) { return std::isfinite(v) ? G(v) : std::string(); };
   {
     Csv csv(dir + "/voltage_margin.csv");
-    csv.Line("speed_rpm,bearing,axis,peak_voltage_V,rms_voltage_V,limit_V,margin,worst_harmonic");
+    csv.Line(
+        "speed_rpm,bearing,axis,peak_voltage_V,rms_voltage_V,limit_V,margin,worst_harmonic,"
+        "valid");
     for (const auto& x : r.voltage)
-      csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
-                           G(x.peak), G(x.rms), x.limit > 0 ? G(x.limit) : std::string(),
-                           opt(x.margin), x.worst_harmonic));
+      csv.Line(fmt::format("{},{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing,
+                           x.axis, G(x.peak), G(x.rms), x.limit > 0 ? G(x.limit) : std::string(),
+                           opt(x.margin), x.worst_harmonic, x.valid));
   }
   {
     Csv csv(dir + "/current_margin.csv");
-    csv.Line("speed_rpm,bearing,axis,peak_current_A,limit_A,margin,force_demand_N,load_capacity_N");
+    csv.Line(
+        "speed_rpm,bearing,axis,peak_current_A,limit_A,margin,force_demand_N,load_capacity_N,"
+        "valid");
     for (const auto& x : r.current)
-      csv.Line(fmt::format("{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
-                           G(x.peak_current),
-                           x.current_limit > 0 ? G(x.current_limit) : std::string(),
-                           opt(x.current_margin), G(x.force_demand), opt(x.load_capacity)));
+      csv.Line(
+          fmt::format("{},{},{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.bearing, x.axis,
+                      G(x.peak_current), x.current_limit > 0 ? G(x.current_limit) : std::string(),
+                      opt(x.current_margin), G(x.force_demand), opt(x.load_capacity), x.valid));
   }
   {
     Csv csv(dir + "/displacement_margin.csv");
-    csv.Line("speed_rpm,location,peak_um,clearance_um,ratio,zone");
+    csv.Line("speed_rpm,location,peak_um,clearance_um,ratio,zone,valid");
     for (const auto& x : r.displacement)
-      csv.Line(fmt::format("{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.location,
+      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(x.speed)), x.location,
                            G(x.peak * 1e6), x.clearance > 0 ? G(x.clearance * 1e6) : std::string(),
-                           opt(x.ratio), x.zone));
+                           opt(x.ratio), x.zone, x.valid));
   }
 }
 
@@ -174,8 +218,28 @@ void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<Sensiti
   Csv csv(path);
   csv.Line("bearing,axis,peak,peak_db,freq_hz,zone");
   for (const auto& p : peaks)
-    csv.Line(fmt::format("{},{},{},{},{},{}", p.bearing, p.axis, G(p.peak), G(p.peak_db),
-                         G(p.freq_hz), p.zone));
+    csv.Line(p.valid ? fmt::format("{},{},{},{},{},{}", p.bearing, p.axis, G(p.peak), G(p.peak_db),
+                                   G(p.freq_hz), p.zone)
+                     : fmt::format("{},{},,,,n/a", p.bearing, p.axis));
+}
+
+void WriteMarginsCsv(const std::string& path, const std::vector<LoopMargins>& margins, bool valid) {
+  Csv csv(path);
+  csv.Line("bearing,axis,kind,freq_hz,margin,valid");
+  for (const auto& m : margins) {
+    for (const auto& c : m.gain_crossings)
+      csv.Line(fmt::format("{},{},phase_margin_deg,{},{},{}", m.bearing, m.axis, G(c.freq_hz),
+                           G(c.margin), valid));
+    for (const auto& c : m.phase_crossings)
+      csv.Line(fmt::format("{},{},gain_margin_db,{},{},{}", m.bearing, m.axis, G(c.freq_hz),
+                           G(c.margin), valid));
+    csv.Line(fmt::format("{},{},disk_margin,{},{},{}", m.bearing, m.axis, G(m.disk_freq_hz),
+                         G(m.disk_margin), valid));
+    csv.Line(fmt::format("{},{},disk_gain_margin_db,{},{},{}", m.bearing, m.axis, G(m.disk_freq_hz),
+                         G(m.disk_gain_margin_db), valid));
+    csv.Line(fmt::format("{},{},disk_phase_margin_deg,{},{},{}", m.bearing, m.axis,
+                         G(m.disk_freq_hz), G(m.disk_phase_margin_deg), valid));
+  }
 }
 
 void WriteSensitivitySpeedsCsv(
@@ -185,8 +249,9 @@ void WriteSensitivitySpeedsCsv(
   csv.Line("speed_rpm,bearing,axis,peak,peak_db,freq_hz,zone");
   for (const auto& [w, peaks] : speed_peaks)
     for (const auto& p : peaks)
-      csv.Line(fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(w)), p.bearing, p.axis,
-                           G(p.peak), G(p.peak_db), G(p.freq_hz), p.zone));
+      csv.Line(p.valid ? fmt::format("{},{},{},{},{},{},{}", G(RadPerSecToRpm(w)), p.bearing,
+                                     p.axis, G(p.peak), G(p.peak_db), G(p.freq_hz), p.zone)
+                       : fmt::format("{},{},{},,,,n/a", G(RadPerSecToRpm(w)), p.bearing, p.axis));
 }
 
 void WriteCriticalSpeedsCsv(const std::string& path, const std::vector<CriticalSpeed>& cs) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace ambsynth {
@@ -44,6 +45,47 @@ void AddSpring(const SpringSpec& s, bool damping, Triplets* t) {
   }
 }
 
+// Kc = -C_body J (header): J moves column x of C_body to y, y to x, a to b
+// and b to a, with J's signs.
+void AddCirculatory(const Triplets& c_body, Triplets* tkc) {
+  for (const auto& t : c_body) {
+    const int d = t.col() % kDofPerNode, base = t.col() - d;
+    switch (d) {
+      case kDofX:
+        tkc->emplace_back(t.row(), base + kDofY, t.value());
+        break;
+      case kDofY:
+        tkc->emplace_back(t.row(), base + kDofX, -t.value());
+        break;
+      case kDofA:
+        tkc->emplace_back(t.row(), base + kDofB, t.value());
+        break;
+      default:
+        tkc->emplace_back(t.row(), base + kDofA, -t.value());
+        break;
+    }
+  }
+}
+
+// J pairs x with y and a with b of a node; an imported body that maps only one
+// of a pair has no rotating-frame velocity for it.
+void CheckRotatingPairs(const BodySpec& body) {
+  const ImportedMatrices& im = *body.imported;
+  std::vector<std::array<bool, kDofPerNode>> mapped(static_cast<size_t>(im.nodes),
+                                                    {false, false, false, false});
+  for (auto [ni, di] : im.dof_map) mapped.at(ni)[di] = true;
+  for (int ni = 0; ni < im.nodes; ++ni) {
+    const auto& m = mapped[ni];
+    if (m[kDofX] != m[kDofY] || m[kDofA] != m[kDofB])
+      throw std::invalid_argument(fmt::format(
+          "body '{}': structural damping of a spinning imported body needs both x and y, and both "
+          "a and b, of each node mapped (or neither); local node {} maps {}{}{}{}: the "
+          "rotating-frame (circulatory) term is not defined",
+          body.name, ni + 1, m[kDofX] ? "x" : "", m[kDofY] ? "y" : "", m[kDofA] ? "a" : "",
+          m[kDofB] ? "b" : ""));
+  }
+}
+
 SparseMatrixD FromTriplets(int n, const Triplets& t) {
   SparseMatrixD m(n, n);
   m.setFromTriplets(t.begin(), t.end());
@@ -77,12 +119,17 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
     }
   }
   const int n = dof();
-  Triplets tm, tk, tc, tg;
+  Triplets tm, tk, tc, tg, tkc;
 
   // Beam elements and imported bodies.
   for (size_t b = 0; b < spec_.bodies.size(); ++b) {
     const BodySpec& body = spec_.bodies[b];
     const int first = body_first_node_[b];
+    const double alpha = body.mass_damping, beta = body.stiffness_damping;
+    if (!(alpha >= 0.0 && beta >= 0.0 && std::isfinite(alpha) && std::isfinite(beta)))
+      throw std::invalid_argument(fmt::format(
+          "body '{}': damping coefficients must be finite and non-negative", body.name));
+    Triplets tcb;  // C_body, for the circulatory term of a spinning body
     if (body.imported) {
       const ImportedMatrices& im = *body.imported;
       auto scatter = [&](const SparseMatrixD& a, Triplets* t) {
@@ -97,8 +144,14 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
       scatter(im.M, &tm);
       scatter(im.K, &tk);
       if (im.C.size() > 0) scatter(im.C, &tc);
-      if (body.stiffness_damping > 0) scatter(body.stiffness_damping * im.K, &tc);
+      if (beta > 0) scatter(beta * im.K, &tcb);
+      if (alpha > 0) scatter(alpha * im.M, &tcb);
       if (im.G.size() > 0 && body.spinning) scatter(im.G, &tg);
+      if (body.spinning && !tcb.empty()) {
+        CheckRotatingPairs(body);
+        AddCirculatory(tcb, &tkc);
+      }
+      tc.insert(tc.end(), tcb.begin(), tcb.end());
       continue;
     }
     int node = first;
@@ -125,12 +178,16 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
           for (int c = 0; c < 8; ++c) {
             if (em.M(r, c) != 0.0) tm.emplace_back(base + r, base + c, em.M(r, c));
             if (em.K(r, c) != 0.0) tk.emplace_back(base + r, base + c, em.K(r, c));
-            if (body.stiffness_damping > 0 && em.K(r, c) != 0.0)
-              tc.emplace_back(base + r, base + c, body.stiffness_damping * em.K(r, c));
+            if (beta > 0 && em.K(r, c) != 0.0)
+              tcb.emplace_back(base + r, base + c, beta * em.K(r, c));
+            if (alpha > 0 && em.M(r, c) != 0.0)
+              tcb.emplace_back(base + r, base + c, alpha * em.M(r, c));
             if (body.spinning && em.G(r, c) != 0.0) tg.emplace_back(base + r, base + c, em.G(r, c));
           }
       }
     }
+    if (body.spinning) AddCirculatory(tcb, &tkc);
+    tc.insert(tc.end(), tcb.begin(), tcb.end());
     if (short_count > 0) {
       warnings_.push_back(fmt::format(
           "body '{}': {} element(s) shorter than {:.2g} of the outer diameter (shortest: {:.3g} "
@@ -158,6 +215,7 @@ RotorModel::RotorModel(RotorModelSpec spec) : spec_(std::move(spec)) {
   G_ = FromTriplets(n, tg);
   K_ = K_elements_ + SpringStiffness(spec_.springs);
   C_ = C_elements_ + SpringDamping(spec_.springs);
+  Kc_ = FromTriplets(n, tkc);
 
   free_dofs_ = ComputeFreeDofs(spec_);
 }

@@ -94,6 +94,9 @@ ActuatorSpec ParseActuator(const ConfigNode& node) {
   a.current_density_limit = r.Quantity("current_density_limit", PerMeter2Current(), 6e6);
   a.static_load = r.Quantity("static_load", dim::Force(), 0.0);
   a.axes = r.Int("axes", 2);
+  a.eddy_current_corner = r.Quantity("eddy_current_corner", dim::Frequency(), 0.0);
+  if (!(a.eddy_current_corner >= 0) || !std::isfinite(a.eddy_current_corner))
+    r.Fail("eddy_current_corner", "must be positive (or 0 for no eddy-current lag)");
   const ConfigNode& wn = RequireMap(r.RequiredNode("winding"), "winding");
   MapReader w(wn, "actuator.winding");
   a.winding.resistance = w.OptionalQuantity("resistance", dim::Resistance());
@@ -123,6 +126,11 @@ AmplifierSpec ParseAmplifier(const ConfigNode& node, const Actuator& coil) {
   a.loop_gain = r.Quantity("loop_gain", dim::Resistance(), 0.0);
   a.max_voltage = r.Quantity("max_voltage", dim::Voltage(), 0.0);
   a.max_current = r.Quantity("max_current", dim::Current(), 0.0);
+  a.delay = r.Quantity("delay", dim::Time(), 0.0);
+  if (!(a.delay >= 0) || !std::isfinite(a.delay))
+    r.Fail("delay", "the amplifier delay must be >= 0");
+  a.delay_order = r.Int("delay_order", 4);
+  if (a.delay_order < 1 || a.delay_order > 8) r.Fail("delay_order", "must be 1 to 8");
   r.Finish();
   if (a.bandwidth_hz < 0) r.Fail("bandwidth", "must be positive");
   if (a.loop_gain < 0) r.Fail("loop_gain", "must be positive");

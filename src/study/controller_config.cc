@@ -43,7 +43,18 @@ ControllerSpec ParseChain(MapReader& r) {
         l.centre = lr.Quantity("centre", dim::Frequency());
         l.gain = lr.Quantity("gain", dim::None());
         if (!(l.centre > 0)) lr.Fail("centre", "must be positive");
+        if (lr.Choice("gain_as", {"ratio", "dB"}, "ratio") == "dB") {
+          // A unit-DC-gain lead needs a high/low gain ratio above 1, i.e. a positive dB value.
+          if (!(l.gain > 0))
+            lr.Fail("gain",
+                    "with gain_as: dB the gain (20 log10 of the high/low gain ratio) "
+                    "must be positive");
+          l.gain_as = LeadGainAs::kDecibel;
+          l.gain = std::pow(10.0, l.gain / 20.0);
+        }
       } else {
+        if (lr.Has("gain_as"))
+          lr.Fail("gain_as", "applies to leads given by 'centre' and 'gain' only");
         l.z0 = lr.Quantity("zero", dim::Frequency());
         l.p0 = lr.Quantity("pole", dim::Frequency());
         l.kld = lr.Quantity("gain", dim::None());
@@ -89,6 +100,26 @@ ControllerSpec ParseChain(MapReader& r) {
     if (!(c.lowpass > 0)) lr.Fail("frequency", "must be positive");
     if (c.lowpass_order < 1 || c.lowpass_order > 2) lr.Fail("order", "must be 1 or 2");
     lr.Finish();
+  }
+  if (const ConfigNode* n = r.Node("digital")) {
+    MapReader dr(*n, "digital");
+    const double fs = dr.Quantity("sample_rate", dim::Frequency());
+    if (!(fs > 0))
+      dr.Fail("sample_rate", "must be positive (omit 'digital' for an analog controller)");
+    c.digital.sample_rate_hz = fs / kTwoPi;  // dim::Frequency() is angular
+    c.digital.computation_delay = dr.Quantity("computation_delay", dim::Time(), 0.0);
+    c.digital.prewarp = dr.Bool("prewarp", true);
+    if (const ConfigNode* a = dr.Node("anti_alias")) {
+      MapReader ar(*a, "digital.anti_alias");
+      const double fa = ar.Quantity("frequency", dim::Frequency());
+      if (!(fa > 0)) ar.Fail("frequency", "must be positive");
+      c.digital.anti_alias_hz = fa / kTwoPi;
+      c.digital.anti_alias_order = ar.Int("order", 2);
+      if (c.digital.anti_alias_order < 1 || c.digital.anti_alias_order > 2)
+        ar.Fail("order", "must be 1 or 2");
+      ar.Finish();
+    }
+    dr.Finish();
   }
   if (const ConfigNode* n = r.Node("delay")) {
     MapReader dr(*n, "delay");

@@ -8,34 +8,28 @@
 #include <vector>
 
 #include "ambsynth/core/smooth_max.h"
+#include "ambsynth/core/units.h"
 #include "ambsynth/magnetics/actuator.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
+#include "ambsynth/system/closed_loop.h"
 
 namespace ambsynth {
 
 std::map<std::string, double> Metrics(const Study& study, const RunResults& res) {
   std::map<std::string, double> m;
   if (!res.stability.empty()) {
-    bool stable = true;
-    double zmin = std::numeric_limits<double>::infinity(), amax = -zmin, fmin = zmin;
-    int above = 0;
-    for (const auto& s : res.stability) {
-      stable = stable && s.stable;
-      zmin = std::min(zmin, s.min_damping_ratio);
-      amax = std::max(amax, s.spectral_abscissa);
-      fmin = std::min(fmin, s.max_stable_freq_hz);
-      above = std::max(above, s.unstable_above_band);
-    }
-    m["stability.stable"] = stable ? 1.0 : 0.0;
-    m["stability.min_damping_ratio"] = zmin;
-    m["stability.spectral_abscissa_max_per_s"] = amax;
-    m["stability.max_stable_freq_hz"] = fmin;
-    m["stability.unstable_above_band_max"] = above;
+    const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+    m["stability.stable"] = v.stable ? 1.0 : 0.0;
+    m["stability.min_damping_ratio"] = v.min_damping_ratio;
+    m["stability.spectral_abscissa_max_per_s"] = v.spectral_abscissa_max;
+    m["stability.max_stable_freq_hz"] = v.max_stable_freq_hz;
+    m["stability.unstable_modes_max"] = v.unstable_modes_max;
+    m["stability.unstable_speeds"] = v.unstable_speeds;
     m["closed_loop.states"] = res.closed_loop_states;
-    // Kreisselmeier-Steinhauser smooth aggregates over the in-band modes of
-    // every speed (the closed-loop Campbell points), for gradient-based
-    // optimisers (Ipopt): KS_min(z) = -(1/rho) ln sum exp(-rho z_i), computed
+    // Kreisselmeier-Steinhauser smooth aggregates over the modes in the verdict
+    // (every retained mode not excluded) at every speed (the closed-loop Campbell points), for
+    // gradient-based optimisers (Ipopt): KS_min(z) = -(1/rho) ln sum exp(-rho z_i), computed
     // shifted by the true extreme. It lies below the true minimum by at most
     // ln(N)/rho (N modes): rho = 1000 on damping ratios (N ~ 1000 gives at most
     // 0.007 below) and rho = 1 s on real parts (at most 7 1/s above the
@@ -43,6 +37,7 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
     std::vector<double> z, sigma;
     for (const auto& p : res.closed_campbell.points)
       for (const auto& md : p.modes) {
+        if (md.excluded) continue;
         z.push_back(md.damping_ratio);
         sigma.push_back(md.lambda.real());
       }
@@ -54,35 +49,66 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
     }
   }
   if (!res.sensitivity_peaks.empty()) {
-    double p = 0;
-    for (const auto& s : res.sensitivity_peaks) p = std::max(p, s.peak);
-    for (const auto& [w, peaks] : res.sensitivity_speed_peaks)
-      for (const auto& s : peaks) p = std::max(p, s.peak);
-    m["sensitivity.peak_max"] = p;
+    const SensitivitySummary ss = SummariseSensitivity(res.sensitivity_speed, res.sensitivity_peaks,
+                                                       res.sensitivity_speed_peaks);
+    // ISO 14839-3 applies to a stable loop only: absent otherwise.
+    if (ss.valid) m["sensitivity.peak_max"] = ss.peak_max;
   }
   if (!res.harmonic.voltage.empty()) {
-    double vmax = 0, mmin = std::numeric_limits<double>::infinity(), rmax = 0;
-    for (const auto& v : res.harmonic.voltage) {
-      vmax = std::max(vmax, v.peak);
-      if (std::isfinite(v.margin)) mmin = std::min(mmin, v.margin);
+    const HarmonicSummary h =
+        SummariseHarmonic(res.harmonic, study.harmonic_response.options.speeds);
+    m["harmonic.invalid_speeds"] = h.invalid_speeds;
+    // Steady-state results exist only where the loop is stable: the worst
+    // cases over the range are absent when any speed has none.
+    if (h.complete()) {
+      m["voltage.peak_max_V"] = h.voltage_peak_max;
+      if (std::isfinite(h.voltage_margin_min)) m["voltage.margin_min"] = h.voltage_margin_min;
+      m["displacement.ratio_max"] = h.displacement_ratio_max;
+      m["current.peak_max_A"] = h.current_peak_max;
+      if (std::isfinite(h.current_margin_min)) m["current.margin_min"] = h.current_margin_min;
+      m["force.demand_ratio_max"] = h.force_demand_ratio_max;
     }
-    for (const auto& d : res.harmonic.displacement)
-      if (std::isfinite(d.ratio)) rmax = std::max(rmax, d.ratio);
-    m["voltage.peak_max_V"] = vmax;
-    if (std::isfinite(mmin)) m["voltage.margin_min"] = mmin;
-    m["displacement.ratio_max"] = rmax;
-    double imax = 0, imargin = std::numeric_limits<double>::infinity(), fratio = 0;
-    for (const auto& c : res.harmonic.current) {
-      imax = std::max(imax, c.peak_current);
-      if (c.current_limit > 0) imargin = std::min(imargin, c.current_margin);
-      if (c.load_capacity > 0 && std::isfinite(c.load_capacity))
-        fratio = std::max(fratio, c.force_demand / c.load_capacity);
+  }
+  if (!res.harmonic.voltage.empty()) {
+    // At the top speed: the worst axis's peak coil voltage and its largest harmonic.
+    double top = 0.0;
+    for (const auto& v : res.harmonic.voltage) top = std::max(top, v.speed);
+    double vtop = -1.0;
+    int htop = 0;
+    bool valid = true;
+    for (const auto& v : res.harmonic.voltage)
+      if (v.speed == top) {
+        valid = valid && v.valid;
+        if (v.peak > vtop) {
+          vtop = v.peak;
+          htop = v.worst_harmonic;
+        }
+      }
+    if (valid && vtop >= 0) {
+      m["voltage.top_speed_peak_V"] = vtop;
+      m["voltage.top_speed_dominant_harmonic"] = htop;
     }
-    if (!res.harmonic.current.empty()) {
-      m["current.peak_max_A"] = imax;
-      if (std::isfinite(imargin)) m["current.margin_min"] = imargin;
-      m["force.demand_ratio_max"] = fratio;
+  }
+  if (!study.controllers.empty()) {
+    // The first axis's controller as the loop sees it (digital: with its hold
+    // and delay) at the top speed: its largest gain from 10 Hz to 10 kHz (or
+    // the Nyquist frequency) relative to its gain at 10 Hz (the stiffness band,
+    // above the integrator's corner), and where.
+    const ControllerSpec& c = study.controllers.front();
+    const double omega = MaxClosedLoopSpeed(study);
+    const double fmax = c.digital.enabled() ? std::min(1e4, 0.5 * c.digital.sample_rate_hz) : 1e4;
+    const double ref = std::abs(AxisControllerResponse(c, AmplifierSpec{}, omega, 2 * kPi * 10.0));
+    double best = 0.0, at = 0.0;
+    for (int i = 0; i <= 600; ++i) {
+      const double f = 10.0 * std::pow(fmax / 10.0, i / 600.0);
+      const double g = std::abs(AxisControllerResponse(c, AmplifierSpec{}, omega, 2 * kPi * f));
+      if (g > best) {
+        best = g;
+        at = f;
+      }
     }
+    if (ref > 0) m["controller.gain_peak_ratio"] = best / ref;
+    m["controller.gain_peak_hz"] = at;
   }
   if (!study.bearings.empty()) {
     double cap = std::numeric_limits<double>::infinity(), loss = 0, flux = 0, fsat = 0;

@@ -6,6 +6,9 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "ambsynth/control/digital.h"
+#include "ambsynth/core/units.h"
+
 namespace ambsynth {
 
 ModalOptions MakeModalOptions(const Study& study, double max_frequency_hz) {
@@ -88,6 +91,7 @@ AnalysisCache::Structure MakeStructure(const Study& study) {
   st.K = m.Restrict(m.K());
   st.C = m.Restrict(m.C());
   st.G = m.Restrict(m.G());
+  if (m.Kc().nonZeros() > 0) st.Kc = m.Restrict(m.Kc());
   st.free_index.assign(m.dof(), -1);
   for (size_t i = 0; i < m.free_dofs().size(); ++i)
     st.free_index[m.free_dofs()[i]] = static_cast<int>(i);
@@ -113,6 +117,7 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
   d.K = structure->K;
   d.C = structure->C;
   d.G = structure->G;
+  d.Kc = structure->Kc;
   d.free_index = structure->free_index;
   d.bearings = study.bearings;
   d.controllers = study.controllers;
@@ -145,13 +150,83 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
   return s;
 }
 
+double MaxClosedLoopSpeed(const Study& study) {
+  double top = 0.0;
+  for (double w : study.closed_loop.speeds) top = std::max(top, w);
+  if (study.sensitivity.enabled) top = std::max(top, study.sensitivity.speed);
+  for (double w : study.sensitivity.peak_speeds) top = std::max(top, w);
+  for (double w : study.harmonic_response.options.speeds) top = std::max(top, w);
+  if (study.frequency_response.enabled) top = std::max(top, study.frequency_response.speed);
+  return top;
+}
+
 ClosedLoopModalOptions MakeClosedLoopOptions(const Study& study) {
   ClosedLoopModalOptions o;
   o.band_hz = study.closed_loop.band_hz;
+  if (!(o.band_hz > 0))
+    o.band_hz = DefaultStabilityBandHz(study.controllers, MaxClosedLoopSpeed(study));
   o.modes = study.numerics.modes;
-  o.check_modes = study.numerics.check_modes;
+  o.check_modes = study.numerics.closed_loop_check_modes;
   o.shift = study.numerics.modal_shift;
+  o.exclusions = study.closed_loop.exclusions;
+  o.delay_model = study.numerics.sampled_data_delay_model;
   return o;
+}
+
+void ClosedLoopVerdictWarnings(const RunResults& res, std::vector<std::string>* warnings) {
+  const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+  if (!v.stable && v.unstable_speeds > 0)
+    warnings->push_back(fmt::format(
+        "closed loop: UNSTABLE at {} of {} speeds ({:.0f}-{:.0f} rpm); worst mode {:.1f} Hz ({}), "
+        "damping ratio {:.3g} % (Re = {:.4g} 1/s) at {:.0f} rpm; lowest unstable mode {:.1f} Hz",
+        v.unstable_speeds, res.stability.size(), RadPerSecToRpm(v.first_unstable_speed),
+        RadPerSecToRpm(v.last_unstable_speed), v.worst_freq_hz, v.worst_label,
+        100.0 * v.worst_damping_ratio, v.worst_real, RadPerSecToRpm(v.worst_speed),
+        v.lowest_unstable_hz));
+  if (v.unconverged_speeds > 0)
+    warnings->push_back(fmt::format(
+        "closed loop: the verdict changes between {} retained modes and the finer level of {} at "
+        "{} speed(s): the loop is not stable until it agrees; raise numerics.modes",
+        res.closed_loop_modes, res.closed_loop_check_modes, v.unconverged_speeds));
+  if (v.undecided_max > 0)
+    warnings->push_back(fmt::format(
+        "closed loop: up to {} mode(s) at a speed move by more than their distance to the "
+        "imaginary axis between {} and {} retained modes (stability.csv `undecided`): their "
+        "sign is not settled; raise numerics.modes",
+        v.undecided_max, res.closed_loop_modes, res.closed_loop_check_modes));
+  // Per exclusion: how many modes it took out, refused, and unstable ones it hides.
+  for (size_t e = 0; e < res.closed_loop_exclusions.size(); ++e) {
+    const ModeExclusion& ex = res.closed_loop_exclusions[e];
+    int refused = 0, hidden_unstable = 0;
+    double worst_gain = 0.0, worst_f = 0.0, worst_rpm = 0.0, hidden_f = 0.0;
+    for (const auto& pt : res.closed_campbell.points)
+      for (const Mode& md : pt.modes) {
+        if (md.exclusion != static_cast<int>(e)) continue;
+        if (!md.excluded) {
+          ++refused;
+          if (!(md.loop_gain_peak <= worst_gain)) {
+            worst_gain = md.loop_gain_peak;
+            worst_f = md.freq_hz;
+            worst_rpm = RadPerSecToRpm(pt.speed);
+          }
+        } else if (md.unstable) {
+          if (hidden_unstable++ == 0 || md.freq_hz < hidden_f) hidden_f = md.freq_hz;
+        }
+      }
+    if (refused > 0)
+      warnings->push_back(fmt::format(
+          "closed loop: exclusion {} (\"{}\") refused for {} mode(s) over the speeds: not "
+          "gain-stabilised (|L| up to {:.1f} dB at {:.1f} Hz, {:.0f} rpm, against {:.1f} dB); "
+          "they stay in the verdict",
+          e + 1, ex.reason, refused, 20.0 * std::log10(worst_gain), worst_f, worst_rpm,
+          20.0 * std::log10(ex.max_loop_gain)));
+    if (hidden_unstable > 0)
+      warnings->push_back(fmt::format(
+          "closed loop: exclusion {} (\"{}\") takes out {} unstable mode(s) (lowest {:.1f} Hz); "
+          "they are gain-stabilised, so the loop cannot change them: the structure itself is "
+          "unstable there",
+          e + 1, ex.reason, hidden_unstable, hidden_f));
+  }
 }
 
 namespace {
@@ -231,27 +306,40 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
   if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled ||
       study.harmonic_response.enabled) {
     ClosedLoopSetup setup = MakeClosedLoopSetup(study, cache);
+    // The eigen-analysis decides the closed-loop verdict and whether the
+    // steady-state results (sensitivity, harmonic response) at a speed are
+    // valid at all.
+    const ClosedLoopModalOptions options = MakeClosedLoopOptions(study);
+    const double band = options.band_hz;
+    const auto make = [&] {
+      return ComputeClosedLoopBasis(*setup.model, setup.basis_K, options, band);
+    };
+    const std::string key = fmt::format("{}|modes:{}:{}:{:.17g}|band:{:.17g}", setup.basis_key,
+                                        options.modes, options.check_modes, options.shift, band);
+    const ClosedLoopModalSolver solver(
+        *setup.model, setup.def,
+        cache ? cache->GetBasis(key, make) : std::make_shared<const ClosedLoopBasis>(make()),
+        options);
+    if (!solver.ok()) throw std::runtime_error("closed-loop basis failed: " + solver.message());
+    std::vector<std::pair<double, bool>> stable_at;  // speeds decided so far
+    const auto stable = [&](double w) {
+      for (const auto& [s2, ok] : stable_at)
+        if (s2 == w) return ok;
+      const bool ok = solver.StableAt(w);
+      stable_at.emplace_back(w, ok);
+      return ok;
+    };
     if (study.closed_loop.enabled) {
-      const ClosedLoopModalOptions options = MakeClosedLoopOptions(study);
-      const double band =
-          options.band_hz > 0 ? options.band_hz : DefaultStabilityBandHz(setup.def.controllers);
-      const auto make = [&] {
-        return ComputeClosedLoopBasis(*setup.model, setup.basis_K, options, band);
-      };
-      const std::string key = fmt::format("{}|modes:{}:{}:{:.17g}|band:{:.17g}", setup.basis_key,
-                                          options.modes, options.check_modes, options.shift, band);
-      ClosedLoopModalSolver solver(
-          *setup.model, setup.def,
-          cache ? cache->GetBasis(key, make) : std::make_shared<const ClosedLoopBasis>(make()),
-          options);
-      if (!solver.ok()) throw std::runtime_error("closed-loop basis failed: " + solver.message());
       std::vector<ModalResult> points;
       out.closed_loop_speeds = study.closed_loop.speeds;
       for (double w : study.closed_loop.speeds) {
         ClosedLoopModalResult r = solver.Solve(w);
-        if (!r.modal.ok)
-          out.warnings.push_back(
-              fmt::format("closed-loop solve at {:.6g} rad/s failed: {}", w, r.modal.message));
+        if (!r.modal.ok) {
+          out.warnings.push_back(fmt::format("closed-loop solve at {:.6g} rpm failed: {}",
+                                             RadPerSecToRpm(w), r.modal.message));
+          r.stability.stable = false;
+        }
+        stable_at.emplace_back(w, r.stability.stable);
         out.stability.push_back(r.stability);
         out.closed_loop_states = std::max(out.closed_loop_states, r.states);
         out.closed_loop_reduced_states = std::max(out.closed_loop_reduced_states, r.reduced_states);
@@ -264,50 +352,73 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
       out.closed_loop_modes = solver.retained_modes();
       out.closed_loop_check_modes = solver.check_modes();
       out.closed_loop_band_hz = solver.band_hz();
-      {
-        int speeds_with = 0;
-        double lowest = 0.0;
-        for (const auto& st : out.stability)
-          if (st.unstable_above_band > 0) {
-            ++speeds_with;
-            lowest = lowest > 0 ? std::min(lowest, st.lowest_unstable_above_band_hz)
-                                : st.lowest_unstable_above_band_hz;
-          }
-        if (speeds_with > 0)
-          out.warnings.push_back(
-              fmt::format("closed loop: at {} of {} speeds, retained modes above the {:.0f} Hz "
-                          "stability band are "
-                          "unstable (lowest at {:.0f} Hz); they are outside the verdict, but "
-                          "harmonic responses near "
-                          "them are not steady states",
-                          speeds_with, out.stability.size(), out.closed_loop_band_hz, lowest));
-      }
+      out.closed_loop_exclusions = options.exclusions;
       out.closed_campbell =
           TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
+      ClosedLoopVerdictWarnings(out, &out.warnings);
       out.analyses.push_back("closed_loop");
-      if (out.closed_loop_convergence > 1e-2)
-        out.warnings.push_back(fmt::format(
-            "closed loop: in-band eigenvalues changed by up to {:.2e} (relative) between {} and {} "
-            "retained "
-            "modes; raise numerics.modes",
-            out.closed_loop_convergence, out.closed_loop_check_modes, out.closed_loop_modes));
     }
+    for (size_t j = 0; j < study.controllers.size(); ++j)
+      for (const std::string& w : NyquistWarnings(study.controllers[j], MaxClosedLoopSpeed(study)))
+        if (std::find(out.warnings.begin(), out.warnings.end(), "digital controller: " + w) ==
+            out.warnings.end())
+          out.warnings.push_back("digital controller: " + w);
     if (study.sensitivity.enabled) {
-      out.sensitivity_speed = study.sensitivity.speed;
-      SensitivityAndCompliance(setup.def, study.sensitivity.speed, study.sensitivity.frequencies,
-                               &out.sensitivity, &out.compliance);
-      out.sensitivity_peaks = SensitivityPeaks(out.sensitivity);
-      out.controller_bode =
-          ControllerBode(setup.def, study.sensitivity.speed, study.sensitivity.frequencies);
+      const double w0 = study.sensitivity.speed;
+      out.sensitivity_speed = w0;
+      SensitivityAndCompliance(setup.def, w0, study.sensitivity.frequencies, &out.sensitivity,
+                               &out.compliance);
+      // The sharp peaks sit at lightly damped closed-loop modes: refine there.
+      const ClosedLoopModalResult at = solver.Solve(w0);
+      out.sensitivity_valid = at.stability.stable;
+      stable_at.emplace_back(w0, at.stability.stable);
+      out.sensitivity_peaks = RefinedSensitivityPeaks(setup.def, w0, out.sensitivity,
+                                                      at.modal.modes, at.expansion.get());
+      out.controller_bode = ControllerBode(setup.def, w0, study.sensitivity.frequencies);
       out.loop_gain = LoopGain(out.sensitivity);
-      for (double w : study.sensitivity.peak_speeds)
-        out.sensitivity_speed_peaks.emplace_back(
-            w, SensitivityPeaks(Sensitivity(setup.def, w, study.sensitivity.frequencies)));
+      out.margins = ComputeLoopMargins(out.sensitivity);
+      if (!out.sensitivity_valid) {
+        InvalidateSensitivityPeaks(&out.sensitivity_peaks);
+        out.warnings.push_back(fmt::format(
+            "sensitivity: not applicable at {:.0f} rpm: the loop is unstable there (ISO 14839-3 "
+            "zones and margins need a stable loop); the curves are written for diagnosis only",
+            RadPerSecToRpm(w0)));
+      }
+      for (double w : study.sensitivity.peak_speeds) {
+        const std::vector<AxisResponse> sw =
+            Sensitivity(setup.def, w, study.sensitivity.frequencies);
+        const ClosedLoopModalResult r = solver.Solve(w);
+        std::vector<SensitivityPeak> peaks =
+            RefinedSensitivityPeaks(setup.def, w, sw, r.modal.modes, r.expansion.get());
+        if (!r.stability.stable) {
+          InvalidateSensitivityPeaks(&peaks);
+          out.warnings.push_back(fmt::format(
+              "sensitivity: not applicable at {:.0f} rpm (peak_speeds): the loop is unstable there",
+              RadPerSecToRpm(w)));
+        }
+        out.sensitivity_speed_peaks.emplace_back(w, std::move(peaks));
+      }
       out.analyses.push_back("sensitivity");
     }
     if (study.harmonic_response.enabled) {
       out.harmonic = HarmonicResponse(setup.def, study.disturbances.imbalance,
                                       study.disturbances.runout, study.harmonic_response.options);
+      int invalid = 0;
+      double first = 0.0, last = 0.0;
+      for (double w : study.harmonic_response.options.speeds)
+        if (!stable(w)) {
+          if (invalid++ == 0) first = w;
+          last = w;
+        }
+      if (invalid > 0) {
+        MarkInvalidSpeeds(&out.harmonic, stable_at);
+        out.warnings.push_back(fmt::format(
+            "harmonic response: no steady state at {} of {} speeds ({:.0f}-{:.0f} rpm): the loop "
+            "is unstable there; those rows are marked valid=false and left out of the peaks and "
+            "margins",
+            invalid, study.harmonic_response.options.speeds.size(), RadPerSecToRpm(first),
+            RadPerSecToRpm(last)));
+      }
       out.analyses.push_back("harmonic_response");
     }
     if (study.frequency_response.enabled) {

@@ -13,6 +13,7 @@
 #include "ambsynth/study/bearing_config.h"
 #include "ambsynth/study/config_reader.h"
 #include "ambsynth/study/controller_config.h"
+#include "ambsynth/study/runner.h"
 #include "ambsynth/system/closed_loop.h"
 
 namespace ambsynth {
@@ -130,6 +131,99 @@ class ModelParser {
                                                       : fmt::format("; did you mean '{}'?", hint)));
   }
 
+  // damping: {ratio, at} | {loss_factor, at} | {alpha and/or beta} |
+  // {ratio: [z1, z2], at: [f1, f2]} (schema in study_config.h).
+  void ParseDamping(const ConfigNode& dn, const std::string& what, BodySpec* body) {
+    MapReader dr(dn, what + ".damping");
+    // Typos first, so that a misspelt key gets its hint rather than "give ...".
+    for (const char* key : {"ratio", "loss_factor", "at", "alpha", "beta"}) dr.Node(key);
+    dr.Finish();
+    const bool has_ratio = dr.Has("ratio"), has_loss = dr.Has("loss_factor");
+    const bool has_at = dr.Has("at"), has_rayleigh = dr.Has("alpha") || dr.Has("beta");
+    if (has_ratio && has_loss) dr.Fail("loss_factor", "give either ratio or loss_factor, not both");
+    if ((has_ratio || has_loss) && has_rayleigh)
+      dr.Fail(dr.Has("alpha") ? "alpha" : "beta",
+              fmt::format("give either {} with 'at' or alpha/beta, not both",
+                          has_ratio ? "ratio" : "loss_factor"));
+    if (!has_ratio && !has_loss && !has_rayleigh) {
+      const char* forms =
+          "give {ratio, at}, {loss_factor, at}, {ratio: [z1, z2], at: [f1, f2]} or alpha and/or "
+          "beta";
+      if (has_at) dr.Fail("at", forms);
+      throw InputError(dn.mark(), fmt::format("{}: {}", dr.what(), forms), "damping",
+                       dn.Describe());
+    }
+    if (has_rayleigh) {
+      if (has_at) dr.Fail("at", "goes with ratio or loss_factor, not with alpha/beta");
+      // Hz would be read as angular (2 pi / s per Hz): alpha is meant in 1/s.
+      const double alpha = dr.Quantity("alpha", dim::Frequency(), 0.0);
+      const double beta = dr.Quantity("beta", dim::Time(), 0.0);
+      if (alpha < 0) dr.Fail("alpha", "must not be negative");
+      if (beta < 0) dr.Fail("beta", "must not be negative");
+      body->mass_damping = alpha;
+      body->stiffness_damping = beta;
+      return;
+    }
+    if (!has_at) dr.Fail(has_ratio ? "ratio" : "loss_factor", "needs the frequency 'at'");
+    const ConfigNode& rn = *dr.Node(has_ratio ? "ratio" : "loss_factor");
+    const ConfigNode& an = *dr.Node("at");
+    // At the value itself, which may be a list item.
+    auto fail_at = [&](const ConfigNode& n, const char* key, const char* message) {
+      throw InputError(n.mark(), fmt::format("{}: {}", dr.what(), message), key, n.Describe());
+    };
+    auto check_ratio = [&](const ConfigNode& n, double z) {
+      if (z < 0) fail_at(n, "ratio", "must not be negative");
+      if (!(z < 1)) fail_at(n, "ratio", "must be below 1");
+    };
+    auto check_at = [&](const ConfigNode& n, double w) {
+      if (!(w > 0)) fail_at(n, "at", "must be positive");
+    };
+    if (has_ratio && rn.IsSeq()) {
+      // Rayleigh through two points: zeta_i = alpha / (2 w_i) + beta w_i / 2.
+      if (rn.items().size() != 2) dr.Fail("ratio", "a list of ratios must have two entries");
+      if (!an.IsSeq() || an.items().size() != 2)
+        dr.Fail("at", "two ratios need two frequencies, at: [f1, f2]");
+      double z[2], w[2];
+      for (int i = 0; i < 2; ++i) {
+        z[i] = ScalarQuantity(rn.items()[i], "ratio", dim::None());
+        check_ratio(rn.items()[i], z[i]);
+        w[i] = ScalarQuantity(an.items()[i], "at", dim::Frequency());
+        check_at(an.items()[i], w[i]);
+      }
+      if (w[0] == w[1]) dr.Fail("at", "the two frequencies must differ");
+      const double den = w[1] * w[1] - w[0] * w[0];
+      const double alpha = 2.0 * w[0] * w[1] * (z[0] * w[1] - z[1] * w[0]) / den;
+      const double beta = 2.0 * (z[1] * w[1] - z[0] * w[0]) / den;
+      if (alpha < 0 || beta < 0)
+        dr.Fail("ratio",
+                fmt::format("gives a negative Rayleigh {} ({:.4g}): the ratio at the higher "
+                            "frequency over that at the lower must lie between f_lo / f_hi and "
+                            "f_hi / f_lo",
+                            alpha < 0 ? "alpha" : "beta", alpha < 0 ? alpha : beta));
+      body->mass_damping = alpha;
+      body->stiffness_damping = beta;
+      return;
+    }
+    if (rn.IsSeq()) dr.Fail("loss_factor", "expected a single value");
+    if (an.IsSeq()) dr.Fail("at", "one frequency goes with one ratio or loss factor");
+    const double at = dr.Quantity("at", dim::Frequency());
+    if (has_ratio) {
+      const double zeta = dr.Quantity("ratio", dim::None());
+      check_ratio(rn, zeta);
+      check_at(an, at);
+      body->stiffness_damping = 2.0 * zeta / at;
+    } else {
+      // A loss factor eta is hysteretic (frequency-independent); ambsynth takes
+      // its equivalent viscous damping at `at`, zeta = eta / 2 there.
+      const double eta = dr.Quantity("loss_factor", dim::None());
+      if (eta < 0) dr.Fail("loss_factor", "must not be negative");
+      if (!(eta < 2))
+        dr.Fail("loss_factor", "must be below 2 (an equivalent damping ratio below 1)");
+      check_at(an, at);
+      body->stiffness_damping = eta / at;
+    }
+  }
+
   void ParseBody(const ConfigNode& b, std::set<std::string>* names) {
     MapReader r(b, "body");
     BodySpec body;
@@ -141,19 +235,7 @@ class ModelParser {
                           ? MassModel::kLumped
                           : MassModel::kConsistent;
     body.z0 = r.Quantity("z0", dim::Length(), 0.0);
-    if (const ConfigNode* dn = r.Node("damping")) {
-      MapReader dr(*dn, what + ".damping");
-      const double zeta = dr.Quantity("ratio", dim::None());
-      const double at = dr.Quantity("at", dim::Frequency());
-      dr.Finish();
-      if (!(zeta > 0 && zeta < 1)) dr.Fail("ratio", "must lie in (0, 1)");
-      if (!(at > 0)) dr.Fail("at", "must be positive");
-      if (body.spinning)
-        r.Fail("damping",
-               "structural damping of a spinning body acts in the rotating frame; ambsynth "
-               "supports it on non-spinning bodies only");
-      body.stiffness_damping = 2.0 * zeta / at;
-    }
+    if (const ConfigNode* dn = r.Node("damping")) ParseDamping(*dn, what, &body);
     const ConfigNode* sections = r.Node("sections");
     const ConfigNode* imp = r.Node("import");
     if (sections && imp) r.Fail("import", "a body has either sections or import, not both");
@@ -412,8 +494,18 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     if (st.numerics.modes > 0 && st.numerics.check_modes > st.numerics.modes)
       nr.Fail("check_modes", "must not exceed 'modes'");
     const double shift = nr.Quantity("modal_shift", dim::Frequency(), 0.0);
+    st.numerics.closed_loop_check_modes = nr.Int("closed_loop_check_modes", 0);
+    if (st.numerics.closed_loop_check_modes < 0)
+      nr.Fail("closed_loop_check_modes", "must not be negative");
+    if (st.numerics.closed_loop_check_modes > 0 &&
+        st.numerics.closed_loop_check_modes <= st.numerics.modes)
+      nr.Fail("closed_loop_check_modes",
+              "must exceed 'modes' (the check is a finer level, so that it covers every "
+              "retained mode)");
     st.numerics.modal_shift = shift * shift;
     st.numerics.refine = nr.Bool("refine", true);
+    st.numerics.sampled_data_delay_model =
+        nr.Choice("sampled_data", {"exact", "delay_model"}, "exact") == "delay_model";
     st.model.short_element_ratio = nr.Positive("short_element_ratio", dim::None(), 0.25);
     nr.Finish();
   }
@@ -504,6 +596,36 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     st.closed_loop.mac_threshold = c.Quantity("mac_threshold", dim::None(), 0.5);
     if (!(st.closed_loop.mac_threshold > 0 && st.closed_loop.mac_threshold < 1))
       c.Fail("mac_threshold", "must lie in (0, 1)");
+    if (const ConfigNode* ex = c.Node("exclude")) {
+      for (const auto& item : RequireSeq(*ex, "exclude").items()) {
+        MapReader er(item, "analyses.closed_loop.exclude");
+        ModeExclusion e;
+        e.above_hz = er.NonNegative("above", dim::Frequency(), 0.0) / (2 * kPi);
+        e.below_hz = er.NonNegative("below", dim::Frequency(), 0.0) / (2 * kPi);
+        e.label = er.String("label", "");
+        if (!er.Has("reason"))
+          throw InputError(item.mark(),
+                           "analyses.closed_loop.exclude: an exclusion needs a 'reason' (what "
+                           "makes these modes irrelevant to the verdict)",
+                           "reason");
+        e.reason = er.String("reason");
+        if (e.reason.find_first_not_of(" \t") == std::string::npos)
+          er.Fail("reason", "must not be empty");
+        const double db = er.Quantity("max_loop_gain_db", dim::None(), -6.0);
+        if (!std::isfinite(db) || db > 0)
+          er.Fail("max_loop_gain_db",
+                  "must be at most 0 dB (a mode is gain-stabilised when |L| stays below 1)");
+        e.max_loop_gain = std::pow(10.0, db / 20.0);
+        if (!er.Has("above") && !er.Has("below") && e.label.empty())
+          throw InputError(item.mark(),
+                           "analyses.closed_loop.exclude: give a frequency range (above, below) "
+                           "and/or a label",
+                           "above");
+        if (e.below_hz > 0 && !(e.below_hz > e.above_hz)) er.Fail("below", "must exceed 'above'");
+        er.Finish();
+        st.closed_loop.exclusions.push_back(e);
+      }
+    }
     c.Finish();
   }
   if (const ConfigNode* n = ar.Node("sensitivity")) {
@@ -554,6 +676,16 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   ar.Finish();
   if (const ConfigNode* n = r.Node("controllers")) {
     st.controllers = ParseControllers(*n, st.bearings);
+    // The sampled-data loop has one clock: either every axis is digital at one
+    // sample rate or none is.
+    for (size_t j = 1; j < st.controllers.size(); ++j)
+      if (st.controllers[j].digital.sample_rate_hz != st.controllers[0].digital.sample_rate_hz)
+        throw InputError(n->mark(),
+                         fmt::format("controllers: every bearing axis must share one digital "
+                                     "sample rate (axis 1: {} Hz, axis {}: {} Hz; 0 = analog)",
+                                     st.controllers[0].digital.sample_rate_hz, j + 1,
+                                     st.controllers[j].digital.sample_rate_hz),
+                         "digital");
   }
   if (const ConfigNode* n = r.Node("sweep")) {
     st.sweep = ParseSweep(*n);
@@ -641,8 +773,13 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
   if (st.sensitivity.enabled && st.sensitivity.speed < 0)
     st.sensitivity.speed = st.closed_loop.enabled ? st.closed_loop.speeds.back() : 0.0;
   if (st.sensitivity.enabled && st.sensitivity.frequencies.empty()) {
-    // Default: 1 Hz to 2x the stability band, 400 log-spaced points.
-    double top = 2.0 * (st.closed_loop.band_hz > 0 ? st.closed_loop.band_hz : 2200.0);
+    // Default: 1 Hz to twice the band (every controller pole and zero), at most
+    // the Nyquist frequency of a digital controller; 400 log-spaced points.
+    double top = 2.0 * (st.closed_loop.band_hz > 0
+                            ? st.closed_loop.band_hz
+                            : DefaultStabilityBandHz(st.controllers, MaxClosedLoopSpeed(st)));
+    for (const auto& c : st.controllers)
+      if (c.digital.enabled()) top = std::min(top, 0.5 * c.digital.sample_rate_hz);
     for (int i = 0; i < 400; ++i)
       st.sensitivity.frequencies.push_back(2 * kPi * std::pow(top, i / 399.0));
   }

@@ -8,6 +8,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ambsynth/control/blocks.h"
+#include "ambsynth/control/digital.h"
+
 namespace ambsynth {
 
 namespace {
@@ -36,7 +39,7 @@ Eigen::VectorXd NodeDirection(const ClosedLoopDefinition& def, int plus, int min
 }  // namespace
 
 std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
-                                         const std::vector<int>& force_nodes) {
+                                         const std::vector<int>& force_nodes, ControllerForm form) {
   std::vector<SignalInfo> v;
   for (const char* kind : {"runout", "inject"})
     for (const auto& b : bearings)
@@ -49,6 +52,12 @@ std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearing
   for (int n : force_nodes)
     for (const char* a : kAxis)
       v.push_back({fmt::format("force.n{}.{}", n + 1, a), "N", "structure"});
+  if (form == ControllerForm::kOpen)
+    for (const auto& b : bearings)
+      for (const char* a : kAxis) {
+        const std::string p = b.name + "." + a;
+        v.push_back({"command_in." + p, "V", p + ".controller"});
+      }
   return v;
 }
 
@@ -93,10 +102,36 @@ int FindSignal(const std::vector<SignalInfo>& list, const std::string& name) {
   return -1;
 }
 
-ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omega) {
+ControllerSpec DelayModelController(const ControllerSpec& spec) {
+  if (!spec.digital.enabled()) return spec;
+  ControllerSpec c = spec;
+  c.digital = DigitalSpec{};
+  c.delay = 0.5 * spec.digital.SamplePeriod() + spec.digital.computation_delay;
+  c.delay_order = kDelayModelPadeOrder;
+  return c;
+}
+
+std::complex<double> AxisControllerResponse(const ControllerSpec& spec,
+                                            const AmplifierSpec& amplifier, double omega,
+                                            double w) {
+  const cd jw(0.0, w);
+  cd k;
+  if (spec.digital.enabled()) {
+    const double T = spec.digital.SamplePeriod();
+    k = DiscreteControllerTf(spec, omega, std::exp(jw * T)) * SampledDataFactor(spec.digital, w);
+  } else {
+    k = ControllerTf(spec, omega, jw);
+  }
+  if (amplifier.delay > 0) k *= std::exp(-jw * amplifier.delay);
+  return k;
+}
+
+ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omega,
+                                    ControllerForm form) {
   const int nq = static_cast<int>(def.M.rows());
   const int nb = static_cast<int>(def.bearings.size());
   const int naxes = 2 * nb;
+  const bool open = form == ControllerForm::kOpen;
   if (static_cast<int>(def.controllers.size()) != naxes)
     throw std::invalid_argument("controllers: one per bearing axis is required");
   ClosedLoopBlocks b;
@@ -108,9 +143,10 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
   struct AxisData {
     std::string prefix;
     Eigen::VectorXd t, s;  // actuator and sensor directions over free DOFs
-    double Ki, Ks, R, L, Kpa, Kia, ga, Kb, Gs, ws;
-    StateSpace ctrl;
-    int ic = -1, z = -1, ys = -1, xc = -1;  // state offsets in w
+    double Ki, Ks, R, L, Kpa, Kia, ga, Kb, Gs, ws, we;
+    StateSpace aaf, ctrl, amp_delay;  // anti-alias, controller (none when open), amplifier delay
+    // State offsets in w: current loop, eddy lag, sensor, anti-alias, controller, delay.
+    int ic = -1, z = -1, ie = -1, ys = -1, xa = -1, xc = -1, xd = -1;
   };
   std::vector<AxisData> ax(naxes);
   int nw = 0;
@@ -139,34 +175,46 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       d.Kb = act.BackEmfCoefficient();
       d.Gs = sn.gain;
       d.ws = 2.0 * 3.14159265358979323846 * sn.bandwidth_hz;
-      d.ctrl = RealizeController(def.controllers[2 * bi + a], omega);
+      d.we = bs.actuator.eddy_current_corner;
+      const ControllerSpec& spec = def.controllers[2 * bi + a];
+      d.aaf = AntiAliasFilter(spec.digital);
+      d.ctrl = open ? StaticGain(0.0) : RealizeController(DelayModelController(spec), omega);
+      d.amp_delay =
+          open ? StaticGain(1.0) : PadeDelay(bs.amplifier.delay, bs.amplifier.delay_order);
       d.ic = nw++;
       d.z = nw++;
+      if (d.we > 0) d.ie = nw++;
       if (d.ws > 0) d.ys = nw++;
+      d.xa = nw;
+      nw += d.aaf.states();
       d.xc = nw;
       nw += d.ctrl.states();
+      d.xd = nw;
+      nw += d.amp_delay.states();
     }
   }
 
   // Signals.
+  b.w_states.resize(nw);
   for (const AxisData& d : ax) {
-    b.w_states.resize(nw);
     b.w_states[d.ic] = {d.prefix + ".ic", "A", d.prefix + ".current"};
     b.w_states[d.z] = {d.prefix + ".current_loop_integral", "A*s", d.prefix + ".current"};
+    if (d.ie >= 0) b.w_states[d.ie] = {d.prefix + ".eddy_current", "A", d.prefix + ".current"};
     if (d.ys >= 0) b.w_states[d.ys] = {d.prefix + ".sensor", "V", d.prefix + ".sensor"};
+    for (int k = 0; k < d.aaf.states(); ++k)
+      b.w_states[d.xa + k] = {fmt::format("{}.anti_alias.{}", d.prefix, k), "V",
+                              d.prefix + ".anti_alias"};
     for (int k = 0; k < d.ctrl.states(); ++k)
       b.w_states[d.xc + k] = {fmt::format("{}.controller.{}", d.prefix, k), "V",
                               d.prefix + ".controller"};
+    for (int k = 0; k < d.amp_delay.states(); ++k)
+      b.w_states[d.xd + k] = {fmt::format("{}.amplifier_delay.{}", d.prefix, k), "V",
+                              d.prefix + ".amplifier"};
   }
-  for (const AxisData& d : ax)
-    b.inputs.push_back({"runout." + d.prefix, "m", d.prefix + ".sensor"});
-  for (const AxisData& d : ax)
-    b.inputs.push_back({"inject." + d.prefix, "V", d.prefix + ".controller"});
-  for (int n : def.force_nodes)
-    for (int a = 0; a < 2; ++a)
-      b.inputs.push_back({fmt::format("force.n{}.{}", n + 1, kAxis[a]), "N", "structure"});
+  b.inputs = ClosedLoopInputs(def.bearings, def.force_nodes, form);
   const int nu = static_cast<int>(b.inputs.size());
   const int in_runout = 0, in_inject = naxes, in_force = 2 * naxes;
+  const int in_command = in_force + 2 * static_cast<int>(def.force_nodes.size());
 
   // Structure blocks.
   SparseMatrixD Kneg(nq, nq);
@@ -180,11 +228,12 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     Kneg.setFromTriplets(tr.begin(), tr.end());
   }
   b.Kp = def.K + Kneg;
+  if (def.Kc.size() > 0) b.Kp += omega * def.Kc;  // K(Omega) = K + Omega Kc
   {
     Triplets tw, tu;
     for (const AxisData& d : ax)
       for (int i = 0; i < nq; ++i)
-        if (d.t(i) != 0) tw.emplace_back(i, d.ic, d.Ki * d.t(i));
+        if (d.t(i) != 0) tw.emplace_back(i, d.ie >= 0 ? d.ie : d.ic, d.Ki * d.t(i));
     b.Fw.resize(nq, nw);
     b.Fw.setFromTriplets(tw.begin(), tw.end());
     for (size_t fi = 0; fi < def.force_nodes.size(); ++fi)
@@ -209,6 +258,20 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     return Form{Eigen::RowVectorXd::Zero(nq), Eigen::RowVectorXd::Zero(nw),
                 Eigen::RowVectorXd::Zero(nu)};
   };
+  std::vector<Form> ua_forms;  // amplifier current-loop reference per axis
+  // A SISO block x' = A x + B in, out = C x + D in with states at x0 of w.
+  const auto apply = [&](const StateSpace& g, int x0, const Form& in) {
+    const int m = g.states();
+    if (m > 0) b.Aw.block(x0, x0, m, m) += g.A;
+    for (int k = 0; k < m; ++k) {
+      b.Awq.row(x0 + k) += g.B(k, 0) * in.q;
+      b.Aw.row(x0 + k) += g.B(k, 0) * in.w;
+      b.Bw.row(x0 + k) += g.B(k, 0) * in.u;
+    }
+    Form out{g.D(0, 0) * in.q, g.D(0, 0) * in.w, g.D(0, 0) * in.u};
+    for (int k = 0; k < m; ++k) out.w(x0 + k) += g.C(0, k);
+    return out;
+  };
   std::vector<Form> y(naxes, zero_form()), e(naxes, zero_form()), u(naxes, zero_form());
   for (int j = 0; j < naxes; ++j) {
     const AxisData& d = ax[j];
@@ -221,34 +284,31 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       y[j].q = d.Gs * d.s.transpose();
       y[j].u(in_runout + j) = d.Gs;
     }
-    e[j] = y[j];
+    // The anti-alias filter belongs to the sensor path: the controller input is
+    // its output plus the injection.
+    e[j] = apply(d.aaf, d.xa, y[j]);
     e[j].u(in_inject + j) += 1.0;
-    // Controller: xc' = Ac xc + Bc e, u = Cc xc + Dc e.
-    const StateSpace& c = d.ctrl;
-    const int m = c.states();
-    if (m > 0) {
-      b.Aw.block(d.xc, d.xc, m, m) += c.A;
-      for (int k = 0; k < m; ++k) {
-        b.Awq.row(d.xc + k) += c.B(k, 0) * e[j].q;
-        b.Aw.row(d.xc + k) += c.B(k, 0) * e[j].w;
-        b.Bw.row(d.xc + k) += c.B(k, 0) * e[j].u;
-      }
-    }
-    u[j].q = c.D(0, 0) * e[j].q;
-    u[j].w = c.D(0, 0) * e[j].w;
-    u[j].u = c.D(0, 0) * e[j].u;
-    for (int k = 0; k < m; ++k) u[j].w(d.xc + k) += c.C(0, k);
-    // Current loop: L ic' = Kpa (ga u - ic) + Kia z - R ic - Kb t^T q';  z' = ga u - ic.
-    b.Awq.row(d.ic) += (d.Kpa * d.ga / d.L) * u[j].q;
-    b.Aw.row(d.ic) += (d.Kpa * d.ga / d.L) * u[j].w;
-    b.Bw.row(d.ic) += (d.Kpa * d.ga / d.L) * u[j].u;
+    u[j] = apply(d.ctrl, d.xc, e[j]);
+    if (open) u[j].u(in_command + j) += 1.0;
+    // The amplifier's delay, then its current loop:
+    //   L ic' = Kpa (ga ua - ic) + Kia z - R ic - Kb t^T q';  z' = ga ua - ic.
+    const Form ua = apply(d.amp_delay, d.xd, u[j]);
+    b.Awq.row(d.ic) += (d.Kpa * d.ga / d.L) * ua.q;
+    b.Aw.row(d.ic) += (d.Kpa * d.ga / d.L) * ua.w;
+    b.Bw.row(d.ic) += (d.Kpa * d.ga / d.L) * ua.u;
     b.Aw(d.ic, d.ic) -= (d.Kpa + d.R) / d.L;
     b.Aw(d.ic, d.z) += d.Kia / d.L;
     b.Awv.row(d.ic) -= (d.Kb / d.L) * d.t.transpose();
-    b.Awq.row(d.z) += d.ga * u[j].q;
-    b.Aw.row(d.z) += d.ga * u[j].w;
-    b.Bw.row(d.z) += d.ga * u[j].u;
+    b.Awq.row(d.z) += d.ga * ua.q;
+    b.Aw.row(d.z) += d.ga * ua.w;
+    b.Bw.row(d.z) += d.ga * ua.u;
     b.Aw(d.z, d.ic) -= 1.0;
+    // Eddy-current lag of the force: ie' = we (ic - ie).
+    if (d.ie >= 0) {
+      b.Aw(d.ie, d.ic) += d.we;
+      b.Aw(d.ie, d.ie) -= d.we;
+    }
+    ua_forms.push_back(ua);
   }
 
   // Outputs.
@@ -281,11 +341,11 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
   }
   for (int j = 0; j < naxes; ++j) {
     const AxisData& d = ax[j];
-    // v = Kpa (ga u - ic) + Kia z
+    // v = Kpa (ga ua - ic) + Kia z
     Form f = zero_form();
-    f.q = d.Kpa * d.ga * u[j].q;
-    f.w = d.Kpa * d.ga * u[j].w;
-    f.u = d.Kpa * d.ga * u[j].u;
+    f.q = d.Kpa * d.ga * ua_forms[j].q;
+    f.w = d.Kpa * d.ga * ua_forms[j].w;
+    f.u = d.Kpa * d.ga * ua_forms[j].u;
     f.w(d.ic) -= d.Kpa;
     f.w(d.z) += d.Kia;
     add_out({"voltage." + d.prefix, "V", d.prefix + ".current"}, f);
@@ -305,7 +365,7 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     }
   // The names are those the study layer validates against (ClosedLoopInputs/Outputs).
   {
-    const auto in = ClosedLoopInputs(def.bearings, def.force_nodes);
+    const auto in = ClosedLoopInputs(def.bearings, def.force_nodes, form);
     const auto out = ClosedLoopOutputs(def.bearings, def.output_nodes);
     bool same = in.size() == b.inputs.size() && out.size() == b.outputs.size();
     for (size_t i = 0; same && i < in.size(); ++i) same = in[i].name == b.inputs[i].name;
@@ -448,6 +508,130 @@ std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::
   return out;
 }
 
+namespace {
+
+// The per-axis controllers at w and the indices of command_in / ctrl_in.
+struct AxisClosure {
+  std::vector<int> command, ctrl_in;  // into the kOpen inputs / outputs
+};
+
+AxisClosure FindClosure(const ClosedLoopDefinition& def, const std::vector<SignalInfo>& inputs,
+                        const std::vector<SignalInfo>& outputs) {
+  AxisClosure c;
+  for (const auto& b : def.bearings)
+    for (const char* a : kAxis) {
+      const std::string p = b.name + "." + a;
+      c.command.push_back(FindSignal(inputs, "command_in." + p));
+      c.ctrl_in.push_back(FindSignal(outputs, "ctrl_in." + p));
+      if (c.command.back() < 0 || c.ctrl_in.back() < 0)
+        throw std::logic_error("closed loop: no command_in/ctrl_in for " + p);
+    }
+  return c;
+}
+
+Eigen::VectorXcd Controllers(const ClosedLoopDefinition& def, double omega, double w) {
+  Eigen::VectorXcd k(static_cast<long>(def.controllers.size()));
+  for (size_t j = 0; j < def.controllers.size(); ++j)
+    k(static_cast<long>(j)) =
+        AxisControllerResponse(def.controllers[j], def.bearings[j / 2].amplifier, omega, w);
+  return k;
+}
+
+// z = Pzd + Pzu (I - K Peu)^-1 K Ped.
+Eigen::MatrixXcd CloseLoops(const Eigen::VectorXcd& K, const Eigen::MatrixXcd& Pzd,
+                            const Eigen::MatrixXcd& Pzu, const Eigen::MatrixXcd& Ped,
+                            const Eigen::MatrixXcd& Peu) {
+  const long na = K.size();
+  const Eigen::MatrixXcd I_KP = Eigen::MatrixXcd::Identity(na, na) - K.asDiagonal() * Peu;
+  const Eigen::MatrixXcd U = I_KP.partialPivLu().solve(K.asDiagonal() * Ped);
+  return Pzd + Pzu * U;
+}
+
+}  // namespace
+
+struct ClosedLoopFrequencyEvaluator::Impl {
+  using SparseMatrixC = Eigen::SparseMatrix<cd>;
+  const ClosedLoopDefinition& def;
+  double omega;
+  Descriptor d;
+  AxisClosure closure;
+  long nu = 0, ny = 0, na = 0;
+  SparseMatrixC E, A;
+  Eigen::MatrixXcd B, C, D;
+  Eigen::UmfPackLU<SparseMatrixC> lu;
+  bool analysed = false;
+};
+
+ClosedLoopFrequencyEvaluator::ClosedLoopFrequencyEvaluator(const ClosedLoopDefinition& def,
+                                                           double omega, std::vector<int> inputs,
+                                                           std::vector<int> outputs)
+    : impl_(new Impl{def,
+                     omega,
+                     ToDescriptor(AssembleClosedLoop(def, omega, ControllerForm::kOpen)),
+                     {},
+                     0,
+                     0,
+                     0,
+                     {},
+                     {},
+                     {},
+                     {},
+                     {},
+                     {},
+                     false}) {
+  Impl& m = *impl_;
+  m.closure = FindClosure(def, m.d.inputs, m.d.outputs);
+  m.nu = static_cast<long>(inputs.size());
+  m.ny = static_cast<long>(outputs.size());
+  m.na = static_cast<long>(m.closure.command.size());
+  inputs.insert(inputs.end(), m.closure.command.begin(), m.closure.command.end());
+  outputs.insert(outputs.end(), m.closure.ctrl_in.begin(), m.closure.ctrl_in.end());
+  m.E = m.d.E.cast<cd>();
+  m.A = m.d.A.cast<cd>();
+  m.B.resize(m.d.A.rows(), static_cast<long>(inputs.size()));
+  for (size_t k = 0; k < inputs.size(); ++k)
+    m.B.col(static_cast<long>(k)) = Eigen::VectorXd(m.d.B.col(inputs[k])).cast<cd>();
+  m.C.resize(static_cast<long>(outputs.size()), m.d.A.cols());
+  for (size_t k = 0; k < outputs.size(); ++k)
+    m.C.row(static_cast<long>(k)) = Eigen::RowVectorXd(m.d.C.row(outputs[k])).cast<cd>();
+  m.D.resize(static_cast<long>(outputs.size()), static_cast<long>(inputs.size()));
+  for (size_t r = 0; r < outputs.size(); ++r)
+    for (size_t c = 0; c < inputs.size(); ++c)
+      m.D(static_cast<long>(r), static_cast<long>(c)) = m.d.D.coeff(outputs[r], inputs[c]);
+}
+
+ClosedLoopFrequencyEvaluator::~ClosedLoopFrequencyEvaluator() = default;
+
+Eigen::MatrixXcd ClosedLoopFrequencyEvaluator::Evaluate(double w) {
+  Impl& m = *impl_;
+  Impl::SparseMatrixC P = cd(0.0, w) * m.E - m.A;
+  P.makeCompressed();
+  if (!m.analysed) {
+    m.lu.analyzePattern(P);
+    m.analysed = true;
+  }
+  m.lu.factorize(P);
+  if (m.lu.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("frequency response: singular at {} rad/s", w));
+  const Eigen::MatrixXcd H = m.C * m.lu.solve(m.B) + m.D;
+  const long nu = m.nu, ny = m.ny, na = m.na;
+  return CloseLoops(Controllers(m.def, m.omega, w), H.topLeftCorner(ny, nu),
+                    H.topRightCorner(ny, na), H.bottomLeftCorner(na, nu),
+                    H.bottomRightCorner(na, na));
+}
+
+std::vector<Eigen::MatrixXcd> ClosedLoopFrequencyResponse(const ClosedLoopDefinition& def,
+                                                          double omega,
+                                                          const std::vector<double>& w,
+                                                          const std::vector<int>& inputs,
+                                                          const std::vector<int>& outputs) {
+  ClosedLoopFrequencyEvaluator eval(def, omega, inputs, outputs);
+  std::vector<Eigen::MatrixXcd> res;
+  res.reserve(w.size());
+  for (double wk : w) res.push_back(eval.Evaluate(wk));
+  return res;
+}
+
 }  // namespace ambsynth
 
 namespace ambsynth {
@@ -457,12 +641,17 @@ struct HarmonicSolver::Impl {
   SparseMatrixD K, M, D, Fw, Aw, Awq, Awv;  // sparse copies
   SparseMatrixD Bu;                         // stacked [Fu; Bw]
   Eigen::SparseMatrix<double> Cq, Cv, Cw, Du;
+  std::vector<int> command, ctrl_in;  // kOpen inputs / outputs of the loop closure
   Eigen::UmfPackLU<SparseMatrixC> lu;
   bool analysed = false;
 };
 
-HarmonicSolver::HarmonicSolver(const ClosedLoopBlocks& b) : b_(b), impl_(std::make_unique<Impl>()) {
+HarmonicSolver::HarmonicSolver(const ClosedLoopDefinition& def, const ClosedLoopBlocks& b)
+    : def_(def), b_(b), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  const AxisClosure c = FindClosure(def, b.inputs, b.outputs);
+  m.command = c.command;
+  m.ctrl_in = c.ctrl_in;
   m.K = b.Kp;
   m.M = b.M;
   m.D = b.D;
@@ -512,11 +701,24 @@ Eigen::MatrixXcd HarmonicSolver::Solve(double w, const Eigen::MatrixXcd& u) {
   m.lu.factorize(P);
   if (m.lu.info() != Eigen::Success)
     throw std::runtime_error(fmt::format("harmonic response: singular at {} rad/s", w));
-  const Eigen::MatrixXcd rhs = m.Bu.cast<cd>() * u;
+  // Disturbance columns (u, padded with zero commands) and one column per
+  // command_in, solved together; then the controllers close the loops.
+  const long k = u.cols(), na = static_cast<long>(m.command.size());
+  const long nu_all = m.Bu.cols();
+  Eigen::MatrixXcd U = Eigen::MatrixXcd::Zero(nu_all, k + na);
+  U.topLeftCorner(u.rows(), k) = u;
+  for (long j = 0; j < na; ++j) U(m.command[static_cast<size_t>(j)], k + j) = 1.0;
+  const Eigen::MatrixXcd rhs = m.Bu.cast<cd>() * U;
   const Eigen::MatrixXcd x = m.lu.solve(rhs);
   const Eigen::MatrixXcd q = x.topRows(nq), ws = x.bottomRows(nw);
-  return m.Cq.cast<cd>() * q + jw * (m.Cv.cast<cd>() * q) + m.Cw.cast<cd>() * ws +
-         m.Du.cast<cd>() * u;
+  const Eigen::MatrixXcd Y =
+      m.Cq.cast<cd>() * q + jw * (m.Cv.cast<cd>() * q) + m.Cw.cast<cd>() * ws + m.Du.cast<cd>() * U;
+  Eigen::MatrixXcd Ped(na, k), Peu(na, na);
+  for (long j = 0; j < na; ++j) {
+    Ped.row(j) = Y.row(m.ctrl_in[static_cast<size_t>(j)]).head(k);
+    Peu.row(j) = Y.row(m.ctrl_in[static_cast<size_t>(j)]).tail(na);
+  }
+  return CloseLoops(Controllers(def_, b_.omega, w), Y.leftCols(k), Y.rightCols(na), Ped, Peu);
 }
 
 }  // namespace ambsynth

@@ -1,16 +1,16 @@
-// Benchmark: the closed-loop eigen-analysis of the flywheel baseline
-// (studies/flywheel_baseline.yaml, 1192 states) as ambsynth does it (reduced
-// pseudo-modal model, left and right eigenvectors, convergence level) against
-// a dense dgeev-style solve (dgeevx, eigenvalues only) of the assembled
-// 1192-state closed-loop matrix, both at 20,000 rpm in the same run; and the
+// Benchmark: the closed-loop eigen-analysis of the flagship
+// (studies/flywheel_baseline.yaml) as ambsynth does it (the exact sampled-data
+// loop of the reduced pseudo-modal model: matrix exponentials of the plant,
+// left and right eigenvectors, per-mode loop gains, the finer convergence
+// level) against a dense dgeev-style solve (dgeevx, eigenvalues only) of the
+// assembled full closed-loop matrix (the continuous delay model of the digital
+// controller, about 1250 states), both at 20,000 rpm in the same run; and the
 // full closed-loop Campbell (21 speeds, 0-20,000 rpm) against the same dense
 // solve. The counters `ratio_to_dense` are the figures to compare across
 // machines; the dense solve is the baseline only for time: its eigenvalues are
-// not what ambsynth trusts (README "Numerics"). Measured here (2 cores): tool
-// 0.16 s vs dense 0.46 s (ratio 0.35); Campbell 3.3 s (ratio 7). On this
-// lumped-mass model both give the same in-band spectral abscissa (-0.1417 1/s,
-// counters tool_abscissa / dense_abscissa); the hostile case of the design
-// notes is a consistent-mass fine mesh.
+// not what ambsynth trusts (README "Numerics"). The two spectral abscissae
+// (counters tool_abscissa / dense_abscissa) agree here: both are the housing's
+// 1125 Hz mode, which the loop does not touch.
 //
 //   build/tests/bench_closed_loop --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -46,7 +46,7 @@ struct Fixture {
   ClosedLoopSetup setup = MakeClosedLoopSetup(Baseline());
   Eigen::MatrixXd dense;
   double dense_s = 1e300;
-  double dense_abscissa = -1e300;  // over modes up to 2200 Hz, for comparison only
+  double dense_abscissa = -1e300;  // over every eigenvalue, for comparison only
   Fixture() {
     const double w = RpmToRadPerSec(20000.0);
     dense = Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(setup.def, w))).A);
@@ -56,8 +56,7 @@ struct Fixture {
                          }));
     const GeneralEigenResult e = GeneralEigen(dense, false);
     for (int k = 0; k < e.values.size(); ++k)
-      if (std::abs(e.values(k).imag()) <= 2 * kPi * 2200.0)
-        dense_abscissa = std::max(dense_abscissa, e.values(k).real());
+      dense_abscissa = std::max(dense_abscissa, e.values(k).real());
   }
 };
 
@@ -80,8 +79,8 @@ void BM_ClosedLoopEigen_Tool_vs_Dense(benchmark::State& state) {
   state.counters["tool_s"] = per;
   state.counters["dense_dgeev_s"] = f.dense_s;
   state.counters["ratio_to_dense"] = per / f.dense_s;
-  // Spectral abscissa in the 2200 Hz band (1/s): the tool's, and what dense
-  // dgeevx on the assembled matrix claims (its error is of order eps ||A||).
+  // Spectral abscissa (1/s): the tool's, and what dense dgeevx on the
+  // assembled matrix claims (its error is of order eps ||A||).
   state.counters["tool_abscissa"] = tool_abscissa;
   state.counters["dense_abscissa"] = f.dense_abscissa;
 }

@@ -19,8 +19,11 @@ done
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$src"
-"$exe" run studies/flywheel_baseline.yaml --out "$work/flywheel_baseline" >/dev/null 2>"$work/log1" || { cat "$work/log1"; exit 1; }
-"$exe" run studies/flywheel_baseline.yaml --set controllers.0.kd=0.0006 --out "$work/flywheel_kd6e-4" >/dev/null 2>"$work/log2" || { cat "$work/log2"; exit 1; }
+# The flagship at a coarse resolution (every figure still drawn).
+FAST=(--set analyses.closed_loop.speeds.points=5 --set analyses.harmonic_response.speeds.points=11
+      --set analyses.sensitivity.peak_speeds.points=3 --set numerics.modes=80)
+"$exe" run studies/flywheel_baseline.yaml "${FAST[@]}" --out "$work/flywheel_baseline" >/dev/null 2>"$work/log1" || { cat "$work/log1"; exit 1; }
+"$exe" run studies/flywheel_baseline.yaml "${FAST[@]}" --set controllers.0.kd=0.0028 --out "$work/flywheel_kd28e-4" >/dev/null 2>"$work/log2" || { cat "$work/log2"; exit 1; }
 "$exe" run tests/engine/data/sweep_small.yaml --out "$work/sweep_small" >/dev/null 2>"$work/log3" || { cat "$work/log3"; exit 1; }
 "$exe" run tests/engine/data/optimize_small.yaml --out "$work/pareto_small" \
   --set optimize.constraints.0.max=1000 --set optimize.pareto.metric=modal.f3_hz \
@@ -28,7 +31,7 @@ cd "$src"
   >/dev/null 2>"$work/log4" || { cat "$work/log4"; exit 1; }
 "$exe" run tests/engine/data/fit_small.yaml --out "$work/fit_small" >/dev/null 2>"$work/log5" ||
   { cat "$work/log5"; exit 1; }
-"$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd6e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
+"$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd28e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
 docs=()
 [ "${AMBSYNTH_UPDATE_DOCS:-0}" = 1 ] && docs=(--docs-shot "$src/docs/report.png")
 node "$src/tests/browser/check_reports.mjs" --artifacts "$artifacts" "${docs[@]}" \

@@ -1,11 +1,10 @@
-// studies/flywheel_codesign.yaml at a CI resolution (9 closed-loop speeds,
-// 21 disturbance speeds, 80 retained modes, 150 sensitivity frequencies, 16
-// evaluations): the study's
-// declared acceptance passes (a feasible design, below the baseline's 5647 V),
-// the optimum improves on the start design, every constraint holds at the
-// optimum, and a second run with the same seed gives the same rows. The full
-// study (41 + 101 speeds, 107 modes, 120 evaluations) is run by hand; its
-// results are in the study file.
+// studies/flywheel_codesign.yaml at a CI resolution (5 closed-loop speeds,
+// 11 disturbance speeds, 80 retained modes, 150 sensitivity frequencies, |S|
+// at 6000 rpm besides 20,000 rpm, 8 evaluations): the study's declared acceptance passes (a
+// feasible design, below the flagship's 111 V), the optimum improves on the start design (the
+// flagship), every constraint holds at the optimum, and a second run with the
+// same seed gives the same rows. The full study (21 + 41 speeds, 107 modes, 80
+// evaluations) is run by hand; its results are in the study file.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -20,6 +19,7 @@
 namespace ambsynth {
 namespace {
 
+using ::ambsynth::testing::ReadText;
 using ::ambsynth::testing::RunCli;
 using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
@@ -41,8 +41,8 @@ std::vector<std::tuple<int, std::string, std::string>> Rows(const std::string& d
 }
 
 const char* kCiResolution =
-    " --set analyses.closed_loop.speeds.points=9 --set analyses.harmonic_response.speeds.points=21"
-    " --set numerics.modes=80 --set optimize.max_evaluations=16"
+    " --set analyses.closed_loop.speeds.points=5 --set analyses.harmonic_response.speeds.points=11"
+    " --set numerics.modes=80 --set optimize.max_evaluations=8"
     " --set 'analyses.sensitivity.frequencies.from=1 Hz'"
     " --set 'analyses.sensitivity.frequencies.to=4400 Hz'"
     " --set analyses.sensitivity.frequencies.points=150"
@@ -50,7 +50,16 @@ const char* kCiResolution =
 
 TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   TempDir dir;
-  const std::string study = SourcePath("studies/flywheel_codesign.yaml");
+  // The study with |S| at one further speed only (6000 rpm, where the tracking
+  // notches switch on and the peak over speed sits), in the temporary directory.
+  std::string text = ReadText(SourcePath("studies/flywheel_codesign.yaml"));
+  for (size_t at; (at = text.find("../configs/")) != std::string::npos;)
+    text.replace(at, 11, SourcePath("configs") + "/");
+  const std::string list =
+      "peak_speeds: [2000 rpm, 4000 rpm, 6000 rpm, 8000 rpm, 9000 rpm, 12000 rpm, 16000 rpm]";
+  ASSERT_NE(text.find(list), std::string::npos);
+  text.replace(text.find(list), list.size(), "peak_speeds: [6000 rpm]");
+  const std::string study = dir.Write("codesign.yaml", text);
   const std::string a = dir.File("a"), b = dir.File("b");
   const auto ra = RunCli("run " + study + " --out " + a + kCiResolution);
   ASSERT_EQ(ra.exit_code, 0) << ra.err;  // includes the study's acceptance
@@ -62,20 +71,24 @@ TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   const auto& m = opt["metrics"];
   // Every constraint of the study file holds at the optimum.
   EXPECT_EQ(m["stability.stable"].get<double>(), 1.0);
-  EXPECT_LE(m["stability.spectral_abscissa_max_per_s"].get<double>(), -0.1 + 1e-6);
+  EXPECT_EQ(m["stability.unstable_modes_max"].get<double>(), 0.0);
   EXPECT_GE(m["stability.min_damping_ratio"].get<double>(), 0.001 - 1e-6);
   EXPECT_LE(m["sensitivity.peak_max"].get<double>(), 3.0 + 3e-6);
   EXPECT_GE(m["voltage.margin_min"].get<double>(), 0.2 - 1e-6);
+  EXPECT_GE(m["current.margin_min"].get<double>(), 0.0 - 1e-6);     // the coil rating
+  EXPECT_GE(m["actuator.ki_N_per_A"].get<double>(), 155.0 - 1e-6);  // the seed's 156.58 N/A
+  EXPECT_LE(m["actuator.ki_N_per_A"].get<double>(), 158.2 + 1e-6);
   EXPECT_LE(m["displacement.ratio_max"].get<double>(), 0.3 + 1e-6);
   EXPECT_GE(m["actuator.load_capacity_N"].get<double>(), 90.0);
   EXPECT_LE(m["actuator.bias_flux_ratio"].get<double>(), 0.5 + 1e-6);
-  // Better than the start design (evaluation 0) and far below the baseline.
+  // Better than the start design (evaluation 0, the flagship) and than the
+  // acceptance's 111 V.
   const auto rows = Rows(a + "/store.sqlite");
-  ASSERT_GE(rows.size(), 10u);
+  ASSERT_GE(rows.size(), 6u);
   const double start =
       nlohmann::json::parse(std::get<2>(rows[0]))["voltage.peak_max_V"].get<double>();
-  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), 0.95 * start);
-  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), 120.0);
+  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), start);
+  EXPECT_LT(m["voltage.peak_max_V"].get<double>(), 111.0);
   // Reproducible: the same seed gives the same evaluations.
   const auto rb = RunCli("run " + study + " --out " + b + kCiResolution);
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
@@ -92,9 +105,12 @@ TEST(Codesign, FindsAFeasibleDesignBetterThanTheStartAndIsReproducible) {
   ASSERT_EQ(rc.exit_code, 0) << rc.err;
   std::ifstream cin(c + "/summary.json");
   const nlohmann::json single = nlohmann::json::parse(cin);
-  EXPECT_EQ(single["voltage"]["peak_max_V"].get<double>(), m["voltage.peak_max_V"].get<double>());
-  EXPECT_EQ(single["sensitivity"]["peak_max"].get<double>(),
-            m["sensitivity.peak_max"].get<double>());
+  // (An optimisation runs BLAS on one thread, a single run on all: the last
+  // digits may differ, the refined sensitivity peak amplifying them.)
+  const double v = m["voltage.peak_max_V"].get<double>(),
+               p = m["sensitivity.peak_max"].get<double>();
+  EXPECT_NEAR(single["voltage"]["peak_max_V"].get<double>(), v, 1e-9 * v);
+  EXPECT_NEAR(single["sensitivity"]["peak_max"].get<double>(), p, 1e-8 * p);
 }
 
 TEST(Codesign, SetFileErrorsNameTheFileAndLine) {

@@ -90,8 +90,12 @@ TEST(RootLocus, OneVariableSweepWritesTheRootLocus) {
     if (rl[i][1] != "8" || std::abs(std::stod(rl[i][2]) - 20000.0) > 1e-6) continue;
     const int k = std::stoi(rl[i][5]) - 1;
     ASSERT_LT(k, static_cast<int>(modes.size()));
-    EXPECT_NEAR(std::stod(rl[i][3]), modes[k].lambda.real(), 1e-9 * std::abs(modes[k].lambda));
-    EXPECT_NEAR(std::stod(rl[i][4]), modes[k].lambda.imag(), 1e-9 * std::abs(modes[k].lambda));
+    // The controller is digital: lambda = ln(z) / T resolves a slow pole (the
+    // integrator's, near z = 1) only to about eps ||F|| / T ~ 1e-6 rad/s absolute,
+    // and the sweep (single-threaded BLAS) and this run round differently.
+    const double tol = 1e-9 * std::abs(modes[k].lambda) + 1e-6;
+    EXPECT_NEAR(std::stod(rl[i][3]), modes[k].lambda.real(), tol);
+    EXPECT_NEAR(std::stod(rl[i][4]), modes[k].lambda.imag(), tol);
     ++matched;
   }
   EXPECT_EQ(matched, modes.size());

@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 class ReportTest : public ::testing::Test {
  protected:
   // Runs made on first use and shared within the process. CTest runs each test
-  // in its own process, so the flywheel runs (~7 s each) serve one test only:
+  // in its own process, so the flywheel runs (~10 s each) serve one test only:
   // the checks on them are in FlywheelReportAndComparison.
   static void SetUpTestSuite() {
     dir_ = new TempDir();
@@ -41,10 +41,17 @@ class ReportTest : public ::testing::Test {
     const auto r = RunCli("run " + args + " --out " + out);
     ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.err;
   }
+  // The flagship at a coarse resolution (every section still written).
+  static std::string Flagship() {
+    return SourcePath("studies/flywheel_baseline.yaml") +
+           " --set analyses.closed_loop.speeds.points=5"
+           " --set analyses.harmonic_response.speeds.points=11"
+           " --set analyses.sensitivity.peak_speeds.points=3 --set numerics.modes=80";
+  }
   static void RunFlywheels() {
-    Run(SourcePath("studies/flywheel_baseline.yaml"), base_);
-    // Three times the baseline's derivative gain on the first controller entry.
-    Run(SourcePath("studies/flywheel_baseline.yaml") + " --set controllers.0.kd=0.0006", kd_);
+    Run(Flagship(), base_);
+    // A larger derivative gain on the first controller entry (0.0028 s against 0.0024 s).
+    Run(Flagship() + " --set controllers.0.kd=0.0028", kd_);
   }
   static void RunSweeps() {
     Run(SourcePath("tests/engine/data/sweep_small.yaml"), sweep_);
@@ -131,9 +138,12 @@ void CompareJsonNamesTheBetterRunPerMetric(const std::string& base, const std::s
   EXPECT_EQ(c0["label"], "base");
   EXPECT_EQ(c0["run_dir"], base);
   EXPECT_TRUE(c0["eval_id"].is_null());
-  EXPECT_TRUE(c0["parameters"].empty());
+  // The base run's parameters are its coarse-resolution overrides; only the
+  // second run sets the derivative gain.
+  EXPECT_FALSE(c0["parameters"].contains("controllers.0.kd"));
+  EXPECT_TRUE(c0["parameters"].contains("numerics.modes"));
   EXPECT_TRUE(c0["violations"].empty());
-  EXPECT_EQ(j["candidates"][1]["parameters"]["controllers.0.kd"].get<double>(), 0.0006);
+  EXPECT_EQ(j["candidates"][1]["parameters"]["controllers.0.kd"].get<double>(), 0.0028);
   // The metric values are summary.json's, under the sweep names.
   const nlohmann::json s[2] = {Summary(base), Summary(kd)};
   const std::pair<const char*, const char*> from_summary[] = {
@@ -165,7 +175,7 @@ void CompareJsonNamesTheBetterRunPerMetric(const std::string& base, const std::s
       continue;
     }
     const double a = v0, b = v1;
-    if (a == b) {
+    if (std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b))) {  // compare.h's tie
       EXPECT_TRUE(m["best"].is_null()) << name << " ties";
       continue;
     }

@@ -2,10 +2,11 @@
 # scripts/nightly.sh (issue 7, acceptance 3) on the flywheel baseline at a
 # coarse resolution: the first night passes with nothing to compare, a second
 # unchanged night passes ("no regression"), and a night with the derivative
-# gain lowered from 0.0008 to 0.0003 s fails with exit code 1 and names the
+# gain lowered from 0.0024 to 0.0003 s fails with exit code 1 and names the
 # regressed metric: less derivative action means less damping of the
-# rigid-body modes and a higher sensitivity peak (the values are read from the
-# two runs' summary.json by the script itself; the test checks the verdict).
+# rigid-body modes, a higher sensitivity peak or none at all (an unstable
+# loop: the metric is missing, which the script also reports as a
+# regression; the test checks the verdict).
 #   usage: nightly_test.sh SOURCE_DIR AMBSYNTH_BINARY
 set -uo pipefail
 SRC=$1
@@ -14,7 +15,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 STUDY=$SRC/studies/flywheel_baseline.yaml
 FAST=(--set analyses.closed_loop.speeds.points=5 --set analyses.harmonic_response.speeds.points=11
-      --set numerics.modes=80)
+      --set analyses.sensitivity.peak_speeds.points=3 --set numerics.modes=80)
 fail() { echo "FAIL: $*"; exit 1; }
 
 out=$(bash "$SRC/scripts/nightly.sh" "$STUDY" --results "$tmp" -- "${FAST[@]}" 2>&1); rc=$?

@@ -60,6 +60,10 @@ std::vector<BearingCase> Cases() {
        "0 A/V"},
       {"SensorGainNegative", 19, "gain: 7874 V/m", "gain: -7874 V/m", "must be positive", "gain",
        "-7874 V/m"},
+      {"AmplifierNegativeDelay", 16, "bandwidth: 2 kHz", "delay: -10 us",
+       "the amplifier delay must be >= 0", "delay", "-10 us"},
+      {"EddyCurrentCornerNegative", 8, "saturation_flux_density: 1.5 T",
+       "eddy_current_corner: -1 kHz", "must be positive", "eddy_current_corner", "-1 kHz"},
   };
 }
 

@@ -6,12 +6,14 @@
 // asserts the replaced text is on that line.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "ambsynth/study/study_config.h"
 #include "testutil/testutil.h"
 
 namespace ambsynth {
@@ -71,6 +73,37 @@ std::vector<Case> Cases() {
        "clearance", "-1 mm"},
       {"RunoutOnMissingBearing", 34, "bearings: [left]", "bearings: [lft]", "did you mean 'left'",
        "bearings", "lft"},
+      // Digital chains (control/digital.h), added after line 20 so the error is on line 21. The
+      // base's highest fixed corner is lead 1's pole 5000 rad/s * sqrt(4) = 1.59 kHz, so 3 kHz
+      // is below twice it.
+      {"DigitalSampleRateBelowTwiceHighestCorner", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    digital: {sample_rate: 3 kHz}",
+       "sample_rate 3 kHz is below twice the highest controller corner (lead 1 pole at 1.59 kHz)",
+       "sample_rate", "3 kHz", 21},
+      {"DigitalSampleRateZero", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    digital: {sample_rate: 0 Hz}", "omit 'digital' for an analog controller",
+       "sample_rate", "0 Hz", 21},
+      {"DigitalNegativeComputationDelay", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    digital: {sample_rate: 20 kHz, computation_delay: -25 us}",
+       "computation_delay must be >= 0", "computation_delay", "-25 us", 21},
+      {"DigitalWithPadeDelay", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    delay: {time: 50 us, order: 2}\n    digital: {sample_rate: 20 kHz}",
+       "Pade delay block is not allowed in a digital controller", "delay", "{...}", 21},
+      {"DigitalAntiAliasOrderThree", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    digital: {sample_rate: 20 kHz, anti_alias: {frequency: 8 kHz, order: "
+       "3}}",
+       "must be 1 or 2", "order", "3", 21},
+      {"DigitalUnknownKey", 20, "tau_int: 50 s",
+       "tau_int: 50 s\n    digital: {sample_rate: 20 kHz, prewrap: true}", "did you mean 'prewarp'",
+       "prewrap", "true", 21},
+      // gain_as on centre/gain leads (line 22) and not on zero/pole/gain leads (line 23).
+      {"LeadGainDbNegative", 22, "gain: 4}", "gain: -3, gain_as: dB}", "must be positive", "gain",
+       "-3"},
+      {"LeadGainDbZero", 22, "gain: 4}", "gain: 0, gain_as: dB}", "must be positive", "gain", "0"},
+      {"LeadGainAsUnknown", 22, "gain: 4}", "gain: 4, gain_as: decibel}",
+       "must be one of ratio, dB", "gain_as", "decibel"},
+      {"LeadGainAsOnZeroPoleLead", 23, "gain: 3}", "gain: 3, gain_as: dB}",
+       "applies to leads given by 'centre' and 'gain' only", "gain_as", "dB"},
   };
 }
 
@@ -171,6 +204,38 @@ TEST(BadControllerBase, FrequencyResponsePairs) {
   for (const char* f : {"harmonic_response.csv", "waterfall.csv", "voltage_margin.csv",
                         "current_margin.csv", "displacement_margin.csv"})
     EXPECT_TRUE(fs::exists(dir.File(std::string("run/") + f))) << f;
+}
+
+// A valid `digital` block and a lead gain in dB are read into the ControllerSpec (SI, Hz for
+// the sample rate and the anti-alias corner; the lead's gain as the ratio 10^(12 / 20)).
+TEST(BadControllerBase, DigitalAndDecibelLeadAreRead) {
+  TempDir dir;
+  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
+  std::string text = Mutate({"", 20, "tau_int: 50 s",
+                             "tau_int: 50 s\n    digital: {sample_rate: 20 kHz, computation_delay: "
+                             "25 us, prewarp: false, anti_alias: {frequency: 8 kHz, order: 1}}",
+                             "", "", ""});
+  const std::string at = "{centre: 5000 rad/s, gain: 4}";
+  text.replace(text.find(at), at.size(), "{centre: 5000 rad/s, gain: 12, gain_as: dB}");
+  const Study st = LoadStudy(dir.Write("study.yaml", text));
+  ASSERT_EQ(st.controllers.size(), 4u);
+  for (const ControllerSpec& c : st.controllers) {
+    EXPECT_NEAR(c.digital.sample_rate_hz, 20000.0, 1e-9);
+    EXPECT_NEAR(c.digital.computation_delay, 25e-6, 1e-18);
+    EXPECT_FALSE(c.digital.prewarp);
+    EXPECT_NEAR(c.digital.anti_alias_hz, 8000.0, 1e-9);
+    EXPECT_EQ(c.digital.anti_alias_order, 1);
+    ASSERT_EQ(c.leads.size(), 2u);
+    EXPECT_EQ(c.leads[0].gain_as, LeadGainAs::kDecibel);
+    EXPECT_NEAR(c.leads[0].gain, std::pow(10.0, 12.0 / 20.0), 1e-14);  // 3.98
+    EXPECT_EQ(c.leads[1].gain_as, LeadGainAs::kRatio);
+  }
+  // Without `digital` the chain is analog, and `gain_as: ratio` is today's reading.
+  text = ReadText(SourcePath("tests/study/data/bad_controller_base.yaml"));
+  text.replace(text.find(at), at.size(), "{centre: 5000 rad/s, gain: 4, gain_as: ratio}");
+  const Study analog = LoadStudy(dir.Write("analog.yaml", text));
+  EXPECT_FALSE(analog.controllers[0].digital.enabled());
+  EXPECT_EQ(analog.controllers[0].leads[0].gain, 4.0);
 }
 
 // A bearing axis without a chain is an error at the controllers list.

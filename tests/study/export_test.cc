@@ -73,21 +73,25 @@ TEST(Export, MatricesReproduceEigenvaluesAndFrequencyResponses) {
   ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K, MakeClosedLoopOptions(st));
   const ClosedLoopModalResult res = solver.Solve(w20k);
 
-  // (1) Eigenvalues of analysis/A.mtx contain every reported closed-loop mode.
+  // (1) Eigenvalues of analysis/A.mtx contain every reported closed-loop mode:
+  // the flagship's controller is digital, so analysis/ is the sampled-data
+  // loop, its eigenvalues z = exp(lambda T) (the full model A.mtx is the
+  // continuous delay model; no reduction map T.mtx).
   const Eigen::MatrixXd Ar = ReadMtx(out + "/analysis/A.mtx");
   const nlohmann::json aidx = ReadJson(out + "/analysis/index.json");
   ASSERT_EQ(aidx["states"].size(), static_cast<size_t>(Ar.rows()));
-  const Eigen::MatrixXd T = ReadMtx(out + "/analysis/T.mtx");
-  EXPECT_EQ(T.rows(), A.rows());
-  EXPECT_EQ(T.cols(), Ar.rows());
+  const double Ts = aidx["sample_period_s"].get<double>();
+  EXPECT_NEAR(Ts, 1.0 / 20000.0, 1e-15);  // the controller file's 20 kHz
+  EXPECT_TRUE(aidx["stable"].get<bool>());
+  EXPECT_FALSE(std::ifstream(out + "/analysis/T.mtx").good());
   const GeneralEigenResult e = GeneralEigen(Ar, false);
   ASSERT_EQ(e.info, 0);
   ASSERT_GT(res.modal.modes.size(), 20u);
   for (const auto& m : res.modal.modes) {
+    const cd z = std::exp(m.lambda * Ts);
     double best = 1e300;
-    for (int k = 0; k < e.values.size(); ++k)
-      best = std::min(best, std::abs(e.values(k) - m.lambda));
-    EXPECT_LT(best, 1e-9 * std::abs(m.lambda)) << m.lambda;
+    for (int k = 0; k < e.values.size(); ++k) best = std::min(best, std::abs(e.values(k) - z));
+    EXPECT_LT(best, 1e-9 * std::max(std::abs(z), 1e-3)) << m.lambda;
   }
 
   // (2) Frequency responses of the full A, B, C, D (dense solve here) equal the

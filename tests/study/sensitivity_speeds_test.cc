@@ -29,13 +29,10 @@ std::vector<std::vector<std::string>> Csv(const std::string& path) {
 
 TEST(SensitivitySpeeds, PeaksAtFurtherSpeedsEqualTheFullAnalysisThere) {
   TempDir dir;
-  // The small closed-loop study of the controller tests.
-  const std::string base = SourcePath("tests/study/data/bad_controller_base.yaml");
-  std::string text = ReadText(base);
+  // The small AMB rig (stable below 15,000 rpm, tests/study/exclusion_test.cc).
+  const std::string text = ReadText(SourcePath("tests/study/data/amb_rig.yaml"));
   const std::string analyses = "analyses:\n";
   ASSERT_NE(text.find(analyses), std::string::npos);
-  // In the temporary directory, next to a copy of the bearing file it includes.
-  dir.Write("bearing_xy.yaml", ReadText(SourcePath("tests/study/data/bearing_xy.yaml")));
   const std::string study = dir.File("study.yaml");
   auto write = [&](const std::string& sens) {
     std::string t = text;
@@ -50,7 +47,8 @@ TEST(SensitivitySpeeds, PeaksAtFurtherSpeedsEqualTheFullAnalysisThere) {
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto speeds = Csv(dir.File("a") + "/sensitivity_speeds.csv");
   const auto at6000 = Csv(dir.File("b") + "/sensitivity_peaks.csv");
-  ASSERT_EQ(speeds.size(), 2 * at6000.size());  // 2 speeds x 4 axes
+  ASSERT_EQ(speeds.size(), 2 * at6000.size());  // 2 speeds x 2 axes
+  ASSERT_EQ(at6000.size(), 2u);
   for (size_t k = 0; k < at6000.size(); ++k) {
     const auto& row = speeds[at6000.size() + k];  // the 6000 rpm rows
     EXPECT_EQ(row[0], "6000");

@@ -31,123 +31,21 @@
 #include "ambsynth/analysis/frequency_response.h"
 #include "ambsynth/control/blocks.h"
 #include "ambsynth/linalg/dense_eigen.h"
+#include "testutil/amb_rig.h"
+#include "testutil/poly.h"
 
 namespace ambsynth {
 namespace {
 
 using cd = std::complex<double>;
-using Poly = std::vector<cd>;  // ascending powers
+using ::ambsynth::testing::Add;
+using ::ambsynth::testing::Mul;
+using ::ambsynth::testing::Poly;
+using ::ambsynth::testing::Roots;
+using ::ambsynth::testing::Scale;
 
-Poly Mul(const Poly& a, const Poly& b) {
-  Poly c(a.size() + b.size() - 1, 0.0);
-  for (size_t i = 0; i < a.size(); ++i)
-    for (size_t j = 0; j < b.size(); ++j) c[i + j] += a[i] * b[j];
-  return c;
-}
-Poly Add(Poly a, const Poly& b) {
-  if (b.size() > a.size()) a.resize(b.size(), 0.0);
-  for (size_t i = 0; i < b.size(); ++i) a[i] += b[i];
-  return a;
-}
-Poly Scale(Poly a, cd k) {
-  for (auto& c : a) c *= k;
-  return a;
-}
-cd Eval(const Poly& p, cd s) {
-  cd v = 0.0;
-  for (size_t i = p.size(); i-- > 0;) v = v * s + p[i];
-  return v;
-}
-cd EvalDerivative(const Poly& p, cd s) {
-  cd v = 0.0;
-  for (size_t i = p.size(); i-- > 1;) v = v * s + static_cast<double>(i) * p[i];
-  return v;
-}
-
-// Roots: companion matrix of the polynomial in the scaled variable
-// t = s / w_scale (dgeevx, balanced), then Newton polishing on the original.
-std::vector<cd> Roots(const Poly& p, double w_scale) {
-  const int n = static_cast<int>(p.size()) - 1;
-  Poly q(p.size());
-  for (int i = 0; i <= n; ++i) q[i] = p[i] * std::pow(w_scale, i);
-  Eigen::MatrixXd comp = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
-  for (int i = 0; i < n; ++i) comp(i, n - 1) = -(q[i] / q[n]).real();
-  const GeneralEigenResult e = GeneralEigen(comp, false);
-  std::vector<cd> roots;
-  for (int i = 0; i < n; ++i) {
-    cd s = e.values(i) * w_scale;
-    for (int it = 0; it < 20; ++it) {
-      const cd d = EvalDerivative(p, s);
-      if (std::abs(d) == 0.0) break;
-      const cd step = Eval(p, s) / d;
-      s -= step;
-      if (std::abs(step) < 1e-15 * std::abs(s)) break;
-    }
-    roots.push_back(s);
-  }
-  return roots;
-}
-
-struct Rig {
-  double m = 5.0;  // kg
-  BearingSpec brg;
-  ControllerSpec ctrl;
-  ClosedLoopDefinition def;
-  // Derived.
-  double Ki, Ks, L, R, Kpa, ga, Kb, Gs, ws;
-};
-
-Rig MakeRig() {
-  Rig r;
-  BearingSpec& b = r.brg;
-  b.name = "brg";
-  b.rotor_node = 0;
-  b.stator_node = -1;
-  b.actuator.turns = 120;
-  b.actuator.gap = 0.5e-3;
-  b.actuator.pole_area = 3e-4;
-  b.actuator.pole_angle = 22.5 * 3.14159265358979323846 / 180;
-  b.actuator.bias_current = 2.0;
-  b.actuator.winding.resistance = 0.8;
-  b.amplifier.gain = 0.6;
-  b.amplifier.bandwidth_hz = 1500.0;
-  b.sensor_x.gain = 8000.0;
-  b.sensor_x.bandwidth_hz = 5000.0;
-  b.sensor_y = b.sensor_x;
-  b.sensor_y.angle = 0.5 * 3.14159265358979323846;
-  ControllerSpec& c = r.ctrl;
-  c.kp = 3.0;
-  c.tau_p = 1.0 / (2 * 3.14159265358979323846 * 1000.0);
-  c.kd = 0.004;
-  c.tau_d = 1.0 / (2 * 3.14159265358979323846 * 1500.0);
-  ClosedLoopDefinition& d = r.def;
-  // One node; rotations fixed, so the free DOFs are x, y.
-  d.M = SparseMatrixD(2, 2);
-  d.M.insert(0, 0) = r.m;
-  d.M.insert(1, 1) = r.m;
-  d.K = SparseMatrixD(2, 2);
-  d.C = SparseMatrixD(2, 2);
-  d.G = SparseMatrixD(2, 2);
-  d.free_index = {0, 1, -1, -1};
-  d.bearings = {b};
-  d.controllers = {c, c};
-  d.force_nodes = {0};
-  d.output_nodes = {0};
-  d.nodes = 1;
-  const Actuator act(b.actuator);
-  const Amplifier amp(b.amplifier, act.Resistance(), act.Inductance());
-  r.Ki = act.Ki();
-  r.Ks = act.Ks();
-  r.L = act.Inductance();
-  r.R = act.Resistance();
-  r.Kpa = amp.LoopGain();
-  r.ga = b.amplifier.gain;
-  r.Kb = act.BackEmfCoefficient();
-  r.Gs = b.sensor_x.gain;
-  r.ws = 2 * 3.14159265358979323846 * b.sensor_x.bandwidth_hz;
-  return r;
-}
+using ::ambsynth::testing::MakeRig;
+using ::ambsynth::testing::Rig;
 
 Poly CharacteristicPolynomial(const Rig& r) {
   const double tp = r.ctrl.tau_p, td = r.ctrl.tau_d, Kp = r.ctrl.kp, Kd = r.ctrl.kd;
@@ -259,6 +157,34 @@ TEST(AnalyticClosedLoop, SensitivityMatchesClosedForm) {
   EXPECT_EQ(IsoZone(3.0), "B");
   EXPECT_EQ(IsoZone(4.5), "C");
   EXPECT_EQ(IsoZone(5.0), "D");
+}
+
+// The optional eddy-current lag (magnetics/actuator.h eddy_current_corner we):
+// the force is Ki I we / (s + we), so by hand
+//   X / U = Ki we Kpa ga (L s + R) /
+//           [(m s^2 - Ks)(s + we)(L s + R)(L s + Kpa) + Ki we Kb L s^2]
+// and S = 1 / (1 - Hs (X / U) C) as above.
+TEST(AnalyticClosedLoop, EddyCurrentLagMatchesClosedForm) {
+  Rig r = MakeRig();
+  const double we = 2 * 3.14159265358979323846 * 800.0;
+  r.def.bearings[0].actuator.eddy_current_corner = we;
+  std::vector<double> w;
+  for (int i = 0; i < 200; ++i)
+    w.push_back(2 * 3.14159265358979323846 * std::pow(10.0, 0.5 + 3.5 * i / 199.0));
+  const std::vector<AxisResponse> s = Sensitivity(r.def, 0.0, w);
+  for (size_t k = 0; k < w.size(); ++k) {
+    const cd jw(0.0, w[k]);
+    const cd Hs = r.Gs * r.ws / (jw + r.ws);
+    const cd den = (r.m * jw * jw - r.Ks) * (jw + we) * (r.L * jw + r.R) * (r.L * jw + r.Kpa) +
+                   r.Ki * we * r.Kb * r.L * jw * jw;
+    const cd Gxu = r.Ki * we * r.Kpa * r.ga * (r.L * jw + r.R) / den;
+    const cd C =
+        -(ProportionalTf(r.ctrl.kp, r.ctrl.tau_p, jw) + DerivativeTf(r.ctrl.kd, r.ctrl.tau_d, jw));
+    const cd S = 1.0 / (1.0 - Hs * Gxu * C);
+    EXPECT_LT(std::abs(s[0].value[k] - S), 1e-9 * std::abs(S)) << "at " << w[k] << " rad/s";
+  }
+  // One state more per axis.
+  EXPECT_EQ(AssembleClosedLoop(r.def, 0.0).nw(), AssembleClosedLoop(MakeRig().def, 0.0).nw() + 2);
 }
 
 // The descriptor's frequency response equals that of its exported state space

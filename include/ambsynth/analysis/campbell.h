@@ -10,10 +10,12 @@
 // Critical speeds: for harmonic h, the speeds where a tracked mode's damped
 // natural frequency omega_d(Omega) equals h Omega, bracketed on the speed
 // grid and then located by safeguarded secant iteration with a fresh modal
-// solve at each trial speed (the mode followed by MAC), to 1e-7 relative.
+// solve at each trial speed (ModalSolver::Solve: with C, Omega G and the
+// circulatory Omega Kc; the mode followed by MAC), to 1e-7 relative.
 //
 // UCS map: for each stiffness k of a log grid, the named springs become
-// isotropic k (their damping and all other damping dropped) and the
+// isotropic k (their damping and all other damping dropped, and with it the
+// circulatory stiffness Omega Kc of internal damping) and the
 // synchronous critical speeds solve K v = Omega^2 (M - j G) v exactly: in the
 // modal basis of that K, Lambda^-1/2 (I - j G_r) Lambda^-1/2 z = Omega^-2 z is
 // Hermitian (zheevd); positive eigenvalues give critical speeds, forward and

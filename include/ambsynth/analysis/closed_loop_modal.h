@@ -8,31 +8,53 @@
 // (system/closed_loop.h) is projected, q = Phi eta, with the coil, sensor and
 // controller states kept in physical form, and the reduced first-order
 // matrix in the scaled state [S eta, eta', w], S = diag(omega_k), goes to
-// dgeevx (balanced) with left and right eigenvectors. Convergence: the same
-// with the first `check_modes` basis vectors; each in-band eigenvalue is
-// matched to the nearest one of the coarser level and the largest relative
-// change is reported. Backward errors are those of the reduced matrix the
-// verdict is taken from: ||A_r v - lambda v|| / (||A_r||_1 ||v||).
+// dgeevx (balanced) with right eigenvectors.
 //
-// Labels: participation factors p_i = |l_i r_i| / sum |l r| (invariant to the
+// The retained modes are the first `modes` basis vectors (default: every
+// basis mode up to 5x the band, see ModalOptions). The band (default
+// DefaultStabilityBandHz) contains every controller pole and zero.
+//
+// Verdict. A loop is stable at a speed when every eigenvalue of the analysed
+// (reduced) model has Re(lambda) <= tol |lambda| (tol = 1e-9: undamped modes
+// are marginal, rounding gives their real parts either sign at ~1e-13
+// |lambda|), except modes left out by an explicit exclusion that is justified
+// (below). Real eigenvalues count (damping ratio -1 for a positive one: the
+// rigid-body instability of an unsupported rotor). Every mode's frequency,
+// damping, label and loop gain are reported; the worst one (lowest damping
+// ratio) is named.
+//
+// Exclusions. A study may leave modes out of the verdict only by a
+// ModeExclusion (frequency range and/or label, with a reason). A matching
+// mode is excluded only when it is gain-stabilised: the open-loop gain of
+// every bearing axis (other loops closed), |L_j(j w)| = |1 / S_j - 1|, stays
+// below `max_loop_gain` (default 0.5, -6 dB) on a refined grid around the
+// mode (w_k (1 + delta t), t in [-1, 1], delta = clamp(10 |zeta_k|, 2 %, 20 %),
+// 41 points, the largest refined by a finer local grid). Otherwise the
+// exclusion is refused and the mode stays in the verdict. Both are reported.
+//
+// Loop gain per mode. S_j comes from the modal expansion of the analysed
+// model, S_j(s) = D_jj + sum_k (C R)_jk (R^-1 B)_kj / (s - lambda_k) (R the
+// right eigenvectors), so the refined grids cost nothing next to the eigen-
+// solve; its agreement with the full sparse model is tested. A structural
+// mode whose |L| peak stays below 1 is gain-stabilised, else phase-
+// stabilised (if stable).
+//
+// Convergence. The same loop is solved again with a finer level of
+// `check_modes` > `modes` basis vectors (eigenvalues only); every retained
+// eigenvalue is matched to the nearest eigenvalue of the finer level and the
+// largest relative change over the whole retained spectrum is reported. The
+// finer level's verdict (its eigenvalues not matched to an excluded mode)
+// must agree: `verdict_converged`; a loop whose verdict changes with the
+// number of modes is not stable.
+//
+// Backward errors are those of the reduced matrix the verdict is taken from:
+// ||A_r v - lambda v|| / (||A_r||_1 ||v||).
+//
+// Labels: participation factors p_i = |(R^-1)_ki R_ik| (invariant to the
 // scaling of states); a mode whose structural states hold at least half is
 // "structure", otherwise it is named after the block with the largest share
 // ("<bearing>.<axis>.controller" — notch and filter poles —, ".current",
-// ".sensor"). Controller modes are reported but labelled, not mixed with
-// structural ones.
-//
-// Stability at a speed, over the modes with damped frequency up to the band
-// (default: twice the highest P/D roll-off or low-pass corner of the
-// controllers): spectral abscissa max Re(lambda), minimum damping ratio and
-// log dec, the highest stable modal frequency (the largest frequency of a
-// stable mode below the lowest-frequency unstable mode, over all retained
-// modes: the seed's Table 1), and the verdict: stable when no mode in the band
-// has Re(lambda) > 1e-9 |lambda| (undamped structural modes, e.g. of a
-// housing with no damping, are marginal, not unstable: rounding gives their
-// real parts either sign at ~1e-13 |lambda|). Unstable retained modes above
-// the band are counted and reported separately (unstable_above_band): they do
-// not enter the verdict, as in the seed's "maximum stable modal frequency",
-// but a harmonic response near them is not a steady state.
+// ".sensor").
 #pragma once
 
 #include <Eigen/Dense>
@@ -45,41 +67,110 @@
 
 namespace ambsynth {
 
+/// Leaves matching modes out of the verdict when they are gain-stabilised.
+struct ModeExclusion {
+  double above_hz = 0.0;  ///< the mode's damped frequency >= above_hz
+  double below_hz = 0.0;  ///< and < below_hz (<= 0: no upper limit)
+  /// And the mode's label is this one or starts with "<label>." (empty: any),
+  /// e.g. "structure", "brg_left.x.controller" or "brg_left".
+  std::string label;
+  std::string reason;          ///< why (required by the config loader)
+  double max_loop_gain = 0.5;  ///< |L| bound of gain stabilisation (absolute; 0.5 = -6 dB)
+  bool Matches(const Mode& m) const;
+};
+
 struct ClosedLoopModalOptions {
-  double band_hz = 0.0;  ///< stability band; <= 0: default (see header)
+  double band_hz = 0.0;  ///< band of the basis; <= 0: DefaultStabilityBandHz
   int modes = 0;         ///< retained structural modes; 0: ModalSolver's rule for 5x the band
-  int check_modes = 0;   ///< coarser level; 0: about 2/3
+  int check_modes = 0;   ///< finer level (> modes); 0: modes + max(8, modes / 4)
   double shift = 0.0;    ///< basis pencil shift, as ModalOptions
   double unstable_tolerance = 1e-9;
+  std::vector<ModeExclusion> exclusions;
+  /// Digital controllers: analyse the continuous delay model (system/closed_loop.h
+  /// kStates) instead of the exact sampled-data loop.
+  bool delay_model = false;
+};
+
+/// The model a verdict is taken from at one speed (and what `export` writes):
+/// continuous, x' = A x + B u, y = C x + D u, or sampled data (T > 0),
+/// x[k+1] = A x[k] + B u[k]. Inputs are the inject signals and outputs the
+/// ctrl_in signals of every bearing axis (the loop gains come from them).
+struct AnalysedLoop {
+  Eigen::MatrixXd A, B, C, D;
+  double T = 0.0;  ///< sample period (s); 0: continuous
+  /// Sampled data: the continuous plant (structure, coils, sensors, anti-alias)
+  /// on the first rows/columns of the state, for the branch of each mode.
+  Eigen::MatrixXd Ap;
+  std::vector<SignalInfo> states, inputs, outputs;
+  int structural_modes = 0;  ///< states 0..2m-1 are [S eta; eta']
+  int full_states = 0;       ///< states of the assembled full model
 };
 
 struct StabilityMetrics {
-  double spectral_abscissa = 0.0;  ///< 1/s, max Re over in-band modes
+  double spectral_abscissa = 0.0;  ///< 1/s, max Re over the modes in the verdict
   double min_damping_ratio = 0.0;
   double min_logdec = 0.0;
-  double max_stable_freq_hz = 0.0;
+  double max_stable_freq_hz = 0.0;  ///< below the lowest unstable mode (seed 002 Table 1)
   bool stable = true;
-  /// Retained modes above the band that are unstable (not part of the verdict,
-  /// reported so that an engineer sees them), and the lowest such frequency.
-  int unstable_above_band = 0;
-  double lowest_unstable_above_band_hz = 0.0;
+  int modes = 0;           ///< retained modes (imag >= 0)
+  int unstable_modes = 0;  ///< unstable modes in the verdict
+  /// The mode of lowest damping ratio in the verdict: frequency, real part, damping, label.
+  double worst_freq_hz = 0.0, worst_real = 0.0, worst_damping_ratio = 0.0;
+  std::string worst_label;
+  double lowest_unstable_hz = 0.0;  ///< lowest unstable mode in the verdict (0: none)
+  int excluded = 0;                 ///< modes out of the verdict by a justified exclusion
+  int excluded_unstable = 0;        ///< of which unstable (an instability the loop cannot touch)
+  int refused = 0;                  ///< matched an exclusion but not gain-stabilised: kept in
+  int check_unstable_modes = 0;     ///< unstable modes of the finer level (not matched to excluded)
+  bool verdict_converged = true;
+  /// Modes in the verdict whose eigenvalue moves by at least its distance to
+  /// the imaginary axis between the two levels (|d lambda| >= |Re lambda|):
+  /// the sign of their real part is not settled by the check.
+  int undecided = 0;
+  double max_convergence_change = 0.0;  ///< over every retained mode
 };
 
+class ModalLoopGain;
+
+/// The verdict over a range of speeds: stable when stable at every speed.
+/// The worst mode is the one of lowest damping ratio over all speeds.
+struct StabilityOverSpeed {
+  bool stable = true;
+  int speeds = 0, unstable_speeds = 0, unconverged_speeds = 0;
+  double first_unstable_speed = 0.0, last_unstable_speed = 0.0;  ///< rad/s
+  double worst_speed = 0.0;                                      ///< rad/s
+  double worst_freq_hz = 0.0, worst_damping_ratio = 0.0, worst_real = 0.0;
+  std::string worst_label;
+  double lowest_unstable_hz = 0.0;     ///< over the speeds (0: none)
+  double spectral_abscissa_max = 0.0;  ///< 1/s
+  double min_damping_ratio = 0.0;
+  double max_stable_freq_hz = 0.0;  ///< lowest over the speeds
+  int unstable_modes_max = 0, excluded_max = 0, refused_max = 0, excluded_unstable_max = 0;
+  int undecided_max = 0;
+};
+StabilityOverSpeed SummariseStability(const std::vector<double>& speeds,
+                                      const std::vector<StabilityMetrics>& per_speed);
+
 struct ClosedLoopModalResult {
-  ModalResult modal;  ///< in-band modes (imag >= 0), labelled, with structural shapes
+  /// Every retained mode (imag >= 0), labelled, with structural shapes, loop
+  /// gains and exclusion flags (Mode's closed-loop fields).
+  ModalResult modal;
   StabilityMetrics stability;
   int states = 0;          ///< closed-loop states of the full model
   int reduced_states = 0;  ///< states of the analysed reduced model
+  int check_states = 0;    ///< states of the finer level
+  /// The analysed model's modal expansion of S per axis (cheap evaluations).
+  std::shared_ptr<const ModalLoopGain> expansion;
 };
 
-/// The modal basis of the pseudo-modal method (see header): the first `n`
-/// real modes of (K + K_nom, M) up to the band, and the state scaling. It
+/// The modal basis of the pseudo-modal method (see header): the first
+/// `n_check` (>= n) real modes of (K + K_nom, M), and the state scaling. It
 /// depends on the structure, the basis stiffness, the modal options and the
 /// band only, so candidates of a sweep that change nothing of these share one
 /// (study/runner.h AnalysisCache).
 struct ClosedLoopBasis {
-  Eigen::MatrixXd phi;    ///< free-DOF basis vectors, n columns
-  Eigen::VectorXd scale;  ///< S_k = sqrt(max(omega_k^2, floor))
+  Eigen::MatrixXd phi;    ///< free-DOF basis vectors, n_check columns
+  Eigen::VectorXd scale;  ///< S_k = sqrt(max(omega_k^2, floor)), n_check entries
   int n = 0, n_check = 0;
   double band_hz = 0.0;
   double mac_length = 1.0;
@@ -95,8 +186,11 @@ class ClosedLoopModalSolver {
  public:
   /// `basis_K` is the full-size stiffness for the basis (K + K_nom); `def` the
   /// loop definition (its M, K, C, G are the structure without bearing springs).
+  /// `max_speed` (rad/s) is the top of the speed range (tracking notches enter
+  /// the default band there).
   ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
-                        const SparseMatrixD& basis_K, const ClosedLoopModalOptions& options);
+                        const SparseMatrixD& basis_K, const ClosedLoopModalOptions& options,
+                        double max_speed = 0.0);
   /// With a basis computed before (ComputeClosedLoopBasis for this model and
   /// band); the solver keeps a reference to it.
   ClosedLoopModalSolver(const RotorModel& model, ClosedLoopDefinition def,
@@ -106,9 +200,24 @@ class ClosedLoopModalSolver {
 
   ClosedLoopModalResult Solve(double omega) const;
 
-  /// The reduced first-order model analysed at `omega` with `m` modes (m <= 0:
-  /// the retained count): states [S eta; eta'; w]. Also returns the map
-  /// x_full ~= T x_reduced in `T` when asked (full = [q; q'; w]).
+  /// Whether the loop is stable at `omega`, cheaply: the eigenvalues of the
+  /// retained level only; when one is unstable and the options have
+  /// exclusions, the full Solve decides. For the validity of steady-state
+  /// results at speeds outside the closed-loop analysis (harmonic response,
+  /// sensitivity); the verdict of the closed-loop analysis is Solve's.
+  bool StableAt(double omega) const;
+
+  /// The model the verdict is taken from at `omega` with `m` modes (m <= 0: the
+  /// retained count): the reduced continuous loop, or for digital controllers
+  /// the sampled-data loop (the reduced kOpen plant discretised exactly with
+  /// its zero-order hold and delays, linalg/sampled.h, and the Tustin
+  /// controllers, control/digital.h). Throws std::invalid_argument when the
+  /// digital axes do not share one sample rate.
+  AnalysedLoop Analysed(double omega, int m = 0) const;
+
+  /// The reduced first-order model of the kStates loop at `omega` with `m`
+  /// modes (m <= 0: the retained count): states [S eta; eta'; w]. Also returns
+  /// the map x_full ~= T x_reduced in `T` when asked (full = [q; q'; w]).
   Eigen::MatrixXd ReducedMatrix(double omega, int m, Eigen::MatrixXd* B = nullptr,
                                 Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                                 Eigen::MatrixXd* T = nullptr) const;
@@ -122,8 +231,7 @@ class ClosedLoopModalSolver {
   double mac_length() const { return mac_length_; }
 
  private:
-  struct Eig;
-  Eig SolveLevel(const ClosedLoopBlocks& blocks, int m, bool vectors) const;
+  AnalysedLoop Build(const ClosedLoopBlocks& loop, int m) const;
   Eigen::MatrixXd Reduce(const ClosedLoopBlocks& blocks, int m, Eigen::MatrixXd* B = nullptr,
                          Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                          Eigen::MatrixXd* T = nullptr) const;
@@ -143,9 +251,39 @@ class ClosedLoopModalSolver {
   std::string message_;
 };
 
-/// Default band (Hz): twice the highest roll-off / low-pass corner of the
-/// controllers (P and D time constants, low-pass), else twice the highest
-/// lead pole or notch centre, else 1000 Hz.
-double DefaultStabilityBandHz(const std::vector<ControllerSpec>& controllers);
+/// Default band (Hz): the highest pole or zero frequency of the controllers —
+/// P and D roll-off corners, integrator corner, every lead zero and pole, fixed
+/// notch centres, tracking notch centres at `max_speed` (rad/s), low-pass
+/// corner, Pade delay poles (~ order / delay) — else 1000 Hz.
+double DefaultStabilityBandHz(const std::vector<ControllerSpec>& controllers,
+                              double max_speed = 0.0);
+
+/// Per-axis |L_j(j w)| = |1 / S_j(j w) - 1| of a solved analysed model (used
+/// by the solver and tested against the full model): `values` and right
+/// eigenvectors R of its A, B and C restricted to the inject inputs and
+/// ctrl_in outputs (one column / row per axis, in axis order), D their
+/// feedthrough. Continuous (T = 0): S(j w) = D + C R (j w - Lambda)^-1 R^-1 B;
+/// sampled data: the same at z = e^{j w T}, the loop seen at the sampler.
+class ModalLoopGain {
+ public:
+  ModalLoopGain(const Eigen::VectorXcd& values, const Eigen::MatrixXcd& vectors,
+                const Eigen::MatrixXd& B_inject, const Eigen::MatrixXd& C_ctrl,
+                const Eigen::MatrixXd& D, const Eigen::MatrixXcd* vectors_inverse = nullptr,
+                double T = 0.0);
+  /// S_jj(j w) for every axis.
+  Eigen::VectorXcd Sensitivity(double w) const;
+  /// max over axes of |1 / S_j - 1| and the axis.
+  double MaxLoopGain(double w, int* axis = nullptr) const;
+
+ private:
+  Eigen::VectorXcd values_;
+  Eigen::MatrixXcd RC_;  ///< residues of S_jj per eigenvalue (k, j)
+  Eigen::VectorXd D_;
+  double T_ = 0.0;
+};
+
+/// Whether any controller is digital (the verdict then comes from the
+/// sampled-data loop unless ClosedLoopModalOptions::delay_model).
+bool IsSampledData(const std::vector<ControllerSpec>& controllers);
 
 }  // namespace ambsynth

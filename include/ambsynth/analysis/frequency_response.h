@@ -11,9 +11,12 @@
 #pragma once
 
 #include <complex>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/analysis/modal.h"
 #include "ambsynth/system/closed_loop.h"
 
 namespace ambsynth {
@@ -28,7 +31,26 @@ struct SensitivityPeak {
   std::string bearing, axis;
   double peak = 0.0, peak_db = 0.0, freq_hz = 0.0;
   std::string zone;
+  /// False when the loop is unstable at that speed: ISO 14839-3 does not
+  /// apply (peak NaN, zone "n/a").
+  bool valid = true;
 };
+
+/// The worst ISO 14839-3 peak over the main speed and the peak speeds; not
+/// valid when the loop is unstable at any of them (the metric is then absent).
+struct SensitivitySummary {
+  bool valid = true;
+  double peak_max = 0.0;
+  std::string zone_worst = "A";
+  double at_speed = 0.0;               ///< rad/s
+  std::vector<double> invalid_speeds;  ///< rad/s
+};
+SensitivitySummary SummariseSensitivity(
+    double speed, const std::vector<SensitivityPeak>& peaks,
+    const std::vector<std::pair<double, std::vector<SensitivityPeak>>>& speed_peaks);
+
+/// Marks peaks as not applicable (the loop is unstable at their speed).
+void InvalidateSensitivityPeaks(std::vector<SensitivityPeak>* peaks);
 
 /// ISO 14839-3 zone of a sensitivity peak (absolute).
 std::string IsoZone(double peak);
@@ -63,6 +85,46 @@ void SensitivityAndCompliance(const ClosedLoopDefinition& def, double omega,
 
 /// Peak of each response (largest magnitude on the grid).
 std::vector<SensitivityPeak> SensitivityPeaks(const std::vector<AxisResponse>& s);
+
+/// Peaks refined adaptively: for every axis the candidates are each local
+/// maximum of the grid and each closed-loop mode in `modes` with damping
+/// ratio below 0.2 inside the grid (a sharp peak may fall between grid
+/// points), located on a local grid of 41 points over +-max(3 zeta, 1 %) of
+/// the cheap modal expansion `expansion` (the analysed model's S, when given)
+/// or of the full model; the two best per axis are then refined by golden-
+/// section search on the full model's |S_j| (to 1e-7 relative in frequency).
+std::vector<SensitivityPeak> RefinedSensitivityPeaks(const ClosedLoopDefinition& def, double omega,
+                                                     const std::vector<AxisResponse>& grid,
+                                                     const std::vector<Mode>& modes,
+                                                     const ModalLoopGain* expansion);
+
+/// Classical and disk margins of each axis's loop (other loops closed), from
+/// its sensitivity on a grid, L = 1 / S - 1 (negative feedback: the critical
+/// point is L = -1):
+///  - at every gain crossing |L| = 1 the phase margin 180 deg - |arg L|;
+///  - at every phase crossing (L real and negative) the gain margin
+///    -20 log10 |L| (dB; negative for a conditionally stable loop);
+///  - the balanced disk margin alpha = 1 / max |S - 1/2| (Seiler, Packard and
+///    Gahinet, IEEE Control Systems 2020), with the gain range
+///    [(2 - alpha)/(2 + alpha), (2 + alpha)/(2 - alpha)] it guarantees
+///    (disk_gain_margin_db, upper end) and the phase 2 atan(alpha / 2).
+/// Crossings are located by linear interpolation between grid points (in log
+/// frequency, log |L| and unwrapped phase).
+struct Crossing {
+  double freq_hz = 0.0;
+  double margin = 0.0;  ///< deg (phase margin) or dB (gain margin)
+};
+struct LoopMargins {
+  std::string bearing, axis;
+  std::vector<Crossing> gain_crossings;   ///< |L| = 1, phase margins (deg)
+  std::vector<Crossing> phase_crossings;  ///< arg L = 180 deg, gain margins (dB)
+  double min_phase_margin_deg = std::numeric_limits<double>::quiet_NaN();
+  double min_gain_margin_db = std::numeric_limits<double>::quiet_NaN();
+  double disk_margin = 0.0;  ///< alpha
+  double disk_gain_margin_db = 0.0, disk_phase_margin_deg = 0.0;
+  double disk_freq_hz = 0.0;  ///< where |S - 1/2| peaks
+};
+std::vector<LoopMargins> ComputeLoopMargins(const std::vector<AxisResponse>& sensitivity);
 
 /// Controller transfer functions u/e of every bearing axis at `omega`.
 std::vector<AxisResponse> ControllerBode(const ClosedLoopDefinition& def, double omega,

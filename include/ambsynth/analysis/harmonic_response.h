@@ -21,10 +21,15 @@
 //    and the rotor node's absolute orbit ("<bearing>.rotor") against the
 //    catcher-bearing clearance; ISO 14839-2 zone A/B/C/D at ratios below
 //    zones[0], zones[1], zones[2] and above.
+// A speed where the loop is unstable has no steady state: its rows are
+// computed but marked valid = false (MarkInvalidSpeeds; study/runner.cc takes
+// the verdict from the closed-loop eigen-analysis), and every peak, margin
+// and metric is taken over the valid speeds only.
 #pragma once
 
 #include <array>
 #include <complex>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -64,6 +69,7 @@ struct HarmonicRow {
   double freq_hz = 0.0;
   std::string output;
   std::complex<double> value;
+  bool valid = true;  ///< false: the loop is unstable at this speed (no steady state)
 };
 
 struct WaterfallRow {
@@ -72,6 +78,7 @@ struct WaterfallRow {
   int harmonic = 1;
   double freq_hz = 0.0;
   double voltage = 0.0;  ///< V amplitude (combined sources)
+  bool valid = true;     ///< false: the loop is unstable at this speed (no steady state)
 };
 
 struct VoltageMarginRow {
@@ -79,6 +86,7 @@ struct VoltageMarginRow {
   std::string bearing, axis;
   double peak = 0.0, rms = 0.0, limit = 0.0, margin = 0.0;  ///< limit 0 / margin NaN: no limit
   int worst_harmonic = 0;                                   ///< harmonic with the largest amplitude
+  bool valid = true;  ///< false: the loop is unstable at this speed (no steady state)
 };
 
 struct CurrentMarginRow {
@@ -86,6 +94,7 @@ struct CurrentMarginRow {
   std::string bearing, axis;
   double peak_current = 0.0, current_limit = 0.0, current_margin = 0.0;
   double force_demand = 0.0, load_capacity = 0.0;
+  bool valid = true;  ///< false: the loop is unstable at this speed (no steady state)
 };
 
 struct DisplacementMarginRow {
@@ -93,6 +102,7 @@ struct DisplacementMarginRow {
   std::string location;
   double peak = 0.0, clearance = 0.0, ratio = 0.0;  ///< m, m
   std::string zone;
+  bool valid = true;  ///< false: the loop is unstable at this speed (no steady state)
 };
 
 struct HarmonicResponseResult {
@@ -103,6 +113,31 @@ struct HarmonicResponseResult {
   std::vector<DisplacementMarginRow> displacement;
   int harmonics = 0;  ///< distinct harmonics per speed
 };
+
+/// The worst cases over the valid speeds (what summary.json and the metrics
+/// report): peak coil voltage and smallest voltage margin (with where), peak
+/// current and smallest current margin, largest force demand over load
+/// capacity, largest displacement ratio and worst zone.
+struct HarmonicSummary {
+  int speeds = 0, invalid_speeds = 0;
+  bool complete() const { return invalid_speeds == 0; }
+  double voltage_peak_max = 0.0;
+  double voltage_margin_min = std::numeric_limits<double>::infinity();  ///< inf: no limit
+  double voltage_margin_speed = 0.0;
+  std::string voltage_margin_at;  ///< "<bearing>.<axis>"
+  double current_peak_max = 0.0;
+  double current_margin_min = std::numeric_limits<double>::infinity();
+  double force_demand_ratio_max = 0.0;
+  double displacement_ratio_max = 0.0;
+  std::string displacement_zone_worst = "A";
+};
+HarmonicSummary SummariseHarmonic(const HarmonicResponseResult& r,
+                                  const std::vector<double>& speeds);
+
+/// Marks the rows of every speed listed as unstable in `stable_at`
+/// (speed, stable) as not valid.
+void MarkInvalidSpeeds(HarmonicResponseResult* result,
+                       const std::vector<std::pair<double, bool>>& stable_at);
 
 /// ISO 14839-2 zone of a displacement ratio.
 std::string DisplacementZone(double ratio, const std::array<double, 3>& zones);

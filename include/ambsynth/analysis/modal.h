@@ -1,6 +1,8 @@
 // Open-loop modal analysis of the structure at a spin speed.
 //
-// Problem: (lambda^2 M + lambda (C + Omega G) + K) v = 0 on the free DOFs.
+// Problem: (lambda^2 M + lambda (C + Omega G) + K + Omega Kc) v = 0 on the
+// free DOFs, Kc the circulatory stiffness of internal damping of spinning
+// bodies (rotor/rotor_model.h RotorModel::Kc; skew-symmetric).
 //
 // Numerics (see README "Numerics"): the assembled first-order matrix of a
 // fine FE mesh has a norm of order omega_max^2 (1e18 with lumped masses and
@@ -11,8 +13,9 @@
 //     M phi = mu (K + sigma M) phi, mu = 1/(omega^2 + sigma), whose low modes
 //     are the largest mu and are computed to relative accuracy even when M
 //     has tiny (lumped rotary) entries;
-//  2. projects M, K, C and G onto the first n modes (so gyroscopic and
-//     damping coupling between retained modes is kept at every speed) and
+//  2. projects M, K, C, G and Kc onto the first n modes (so gyroscopic,
+//     damping and circulatory coupling between retained modes is kept at
+//     every speed; the basis is that of the symmetric part of K alone) and
 //     solves the 2n first-order problem in the scaled state
 //     [S y, y'] with S = diag(omega_k), whose norm is omega_max, not
 //     omega_max^2, with LAPACK dgeevx (balanced);
@@ -21,7 +24,8 @@
 //  4. refines every reported eigenpair on the full sparse quadratic problem
 //     by nonlinear inverse iteration (complex sparse LU, UMFPACK), so the
 //     reported backward error
-//        ||Q(lambda) v|| / ((|lambda|^2 ||M|| + |lambda| ||C + Omega G|| + ||K||) ||v||)
+//        ||Q(lambda) v|| / ((|lambda|^2 ||M|| + |lambda| ||C + Omega G||
+//                            + ||K + Omega Kc||) ||v||)
 //     (1-norms) is that of the full model, near machine precision.
 //
 // Eigenvalues lambda = sigma + j omega are reported with omega >= 0:
@@ -40,6 +44,7 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -83,6 +88,18 @@ struct Mode {
   std::string label = "structure";
   /// Share of the structural states in the mode (participation factors, 0-1).
   double structure_participation = 1.0;
+  // Closed-loop modes only (analysis/closed_loop_modal.h); NaN / -1 otherwise.
+  /// Largest |L_j(j w)| over the bearing axes j on the refined grid around the
+  /// mode, where (Hz) and on which axis (2 bearing + axis).
+  double loop_gain_peak = std::numeric_limits<double>::quiet_NaN();
+  double loop_gain_peak_hz = std::numeric_limits<double>::quiet_NaN();
+  int loop_gain_axis = -1;
+  /// Index of the study's exclusion the mode matches (-1: none), and whether
+  /// it is out of the verdict (matched and gain-stabilised).
+  int exclusion = -1;
+  bool excluded = false;
+  /// Re(lambda) > tolerance |lambda| (set by the closed-loop solver).
+  bool unstable = false;
 };
 
 struct ModalResult {
@@ -113,11 +130,15 @@ double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double rotation
 /// may run on several threads.
 class ModalSolver {
  public:
-  /// Builds the basis for the model's K (or for `K_override`, full size, when
-  /// given: the UCS map swaps bearing stiffnesses).
+  /// Builds the basis for the model's K (or for `K_full`, full size, when
+  /// given: the UCS map swaps bearing stiffnesses), with the model's C (or
+  /// `C_full`) and the model's circulatory stiffness Kc() (or `Kc_full`, full
+  /// size, or empty (0x0) to leave it out): Solve(Omega) uses K + Omega Kc.
   ModalSolver(const RotorModel& model, const ModalOptions& options);
   ModalSolver(const RotorModel& model, const ModalOptions& options, const SparseMatrixD& K_full,
               const SparseMatrixD& C_full);
+  ModalSolver(const RotorModel& model, const ModalOptions& options, const SparseMatrixD& K_full,
+              const SparseMatrixD& C_full, const SparseMatrixD& Kc_full);
   ~ModalSolver();
 
   ModalResult Solve(double omega) const;
@@ -141,16 +162,18 @@ class ModalSolver {
   Eigen::VectorXcd ReducedEigenvalues(double omega, int m) const;
 
  private:
-  void Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full);
+  void Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full,
+             const SparseMatrixD& Kc_full);
   struct Refiner;
 
   const RotorModel& model_;
   ModalOptions options_;
-  SparseMatrixD Mf_, Kf_, Cf_, Gf_;  // free-DOF matrices
+  SparseMatrixD Mf_, Kf_, Cf_, Gf_, Kcf_;  // free-DOF matrices (Kcf_ empty: no Kc)
   double norm_M_ = 0, norm_K_ = 0, norm_C_ = 0, norm_G_ = 0;
   Eigen::MatrixXd phi_;           // free x all basis modes
   Eigen::VectorXd omega2_;        // all basis modes
   Eigen::MatrixXd Kr_, Cr_, Gr_;  // n x n (Kr = Lambda + projected skew part of K)
+  Eigen::MatrixXd Kcr_;           // n x n projected Kc (empty: no Kc)
   double shift_ = 0.0;
   double mac_length_ = 1.0;
   int n_ = 0, n_check_ = 0;

@@ -13,7 +13,10 @@
 //                      p0 = -centre * sqrt(gain), Kld = gain; the maximum lead
 //                      is asin((gain - 1) / (gain + 1)). This is how
 //                      ambsynth reads the seed's "centre frequencies 10,000,
-//                      6630, 7812 rad/s with gains 18, 4, 6".
+//                      6630, 7812 rad/s with gains 18, 4, 6". Configs give
+//                      `gain` as this ratio (`gain_as: ratio`, the default)
+//                      or in dB (`gain_as: dB`: gain = 20 log10 g, so
+//                      g = 10^(gain / 20), > 0 dB); LeadSpec stores g.
 //   NotchBlock         N(s)   = (s^2 + w0^2) / (s^2 + (w0 / Q) s + w0^2)
 //                      (seed eq. 32): zero gain at w0, -3 dB width w0 / Q.
 //   LowPassBlock       first order w / (s + w); order 2: Butterworth

@@ -28,11 +28,19 @@
 
 namespace ambsynth {
 
+/// How a centre/gain lead's `gain` was written in the config (for reports); LeadSpec::gain is
+/// always the ratio.
+enum class LeadGainAs {
+  kRatio,    ///< `gain_as: ratio` (default): the high- to low-frequency gain ratio g
+  kDecibel,  ///< `gain_as: dB`: 20 log10 g
+};
+
 struct LeadSpec {
   // Either zero/pole/gain (seed eq. 31) ...
   double z0 = 0.0, p0 = 0.0, kld = 0.0;
-  // ... or centre/gain (LeadFromCentre); used when centre > 0.
+  // ... or centre/gain (LeadFromCentre); used when centre > 0. `gain` is the ratio g > 1.
   double centre = 0.0, gain = 0.0;
+  LeadGainAs gain_as = LeadGainAs::kRatio;
 };
 
 struct NotchSpec {
@@ -49,6 +57,35 @@ struct NotchSpec {
   bool OnAt(double omega, double min_tracking_frequency) const;
 };
 
+/// Optional digital implementation of a chain (control/digital.h):
+///
+///   y --[anti-alias]--> sampler (T = 1 / sample_rate_hz) --> C_d(z) --> computation delay
+///     --> zero-order hold --> u
+///
+/// C_d is the chain with each block discretised by Tustin's method, prewarped at the block's own
+/// characteristic frequency when `prewarp` (DiscretizeController). The computation delay runs
+/// from the sampling instant to the DAC update and may exceed one sample. The anti-alias filter
+/// is analog (AntiAliasFilter); this layer only holds and validates it, the system layer puts it
+/// in the loop as a continuous block. sample_rate_hz = 0 is the analog controller (default):
+/// then every other field is ignored and nothing changes anywhere.
+struct DigitalSpec {
+  double sample_rate_hz = 0.0;     ///< Hz; 0: analog
+  double computation_delay = 0.0;  ///< s, >= 0
+  bool prewarp = true;
+  double anti_alias_hz = 0.0;  ///< Hz; 0: none
+  int anti_alias_order = 2;    ///< 1 or 2 (LowPassBlock)
+
+  bool enabled() const { return sample_rate_hz > 0; }
+  /// T = 1 / sample_rate_hz in s; 0 for an analog controller.
+  double SamplePeriod() const { return enabled() ? 1.0 / sample_rate_hz : 0.0; }
+};
+
+/// The anti-alias filter LowPassBlock(2 pi anti_alias_hz, anti_alias_order) (input: sensor
+/// voltage, output: the sampler's input); StaticGain(1) when anti_alias_hz = 0 or the controller
+/// is analog. Throws std::invalid_argument("anti_alias_order: ..." or "anti_alias_hz: ...") as
+/// CheckController.
+StateSpace AntiAliasFilter(const DigitalSpec& d);
+
 struct ControllerSpec {
   double kp = 0.0, tau_p = 0.0;
   double kd = 0.0, tau_d = 0.0;
@@ -62,17 +99,27 @@ struct ControllerSpec {
   /// rad/s (1 Hz); must stay positive, or a tracking notch at standstill would
   /// have a zero centre frequency (RealizeController then throws "w0: ...").
   double min_tracking_frequency = 2.0 * 3.14159265358979323846;
+  DigitalSpec digital;  ///< default: analog
 };
 
 /// The chain realised at spin speed `omega`: input = sensor voltage y (V),
 /// output = amplifier command u (V), including the sign e = -y.
-/// Throws std::invalid_argument("field: why") for invalid parameters.
+/// Throws std::invalid_argument("field: why") for invalid parameters. For a digital spec this is
+/// the analog prototype that DiscretizeController (control/digital.h) discretises.
 StateSpace RealizeController(const ControllerSpec& spec, double omega);
 
 /// The same chain's transfer function u/y evaluated from the block formulas.
 std::complex<double> ControllerTf(const ControllerSpec& spec, double omega, std::complex<double> s);
 
-/// Validates every block (same errors as RealizeController, at any speed).
+/// Validates every block (same errors as RealizeController, at any speed) and, for a digital
+/// controller, `digital`: throws std::invalid_argument("field: why") for
+///  - sample_rate: not finite or negative, or below twice the highest fixed controller corner
+///    (P/D roll-off 1 / (2 pi tau), lead poles and zeros, fixed notch centres, the low-pass and
+///    anti-alias corners; the message names that corner). Tracking notches move with speed and
+///    are not checked here (NyquistWarnings in control/digital.h reports them);
+///  - computation_delay: negative or not finite;
+///  - anti_alias_order: not 1 or 2; anti_alias_hz: given (not 0) but not positive and finite;
+///  - delay: a Pade delay block in a digital chain (its delay is `computation_delay`).
 void CheckController(const ControllerSpec& spec);
 
 }  // namespace ambsynth

@@ -68,6 +68,10 @@ struct ActuatorSpec {
   double current_density_limit = 6e6;       ///< A/m^2 (continuous, at bias)
   double static_load = 0.0;                 ///< N the study declares for this bearing
   int axes = 2;                             ///< controlled axes (coils = 2 per axis)
+  /// rad/s; > 0: the force lags the coil current by a first-order eddy-current
+  /// lag, F = Ki ic / (1 + s / eddy_current_corner) (solid or thick-laminated
+  /// iron); 0: none (the default: thin laminations). Used by the closed loop only.
+  double eddy_current_corner = 0.0;
   WindingSpec winding;
 };
 

@@ -9,6 +9,7 @@
 // (actuator.h). Give either `bandwidth` (w_c / 2 pi, Hz) or `loop_gain` (the
 // proportional gain of the current loop, V/A). The linear analyses report
 // against max_voltage and max_current; time simulation saturates at them.
+// An optional `delay` (PWM and current sensing) precedes the current loop.
 //
 // Sensor: gain (V/m) with a first-order low-pass of `bandwidth` (Hz; 0 =
 // ideal), measuring its node relative to a reference node (a stator node for
@@ -40,6 +41,14 @@ struct AmplifierSpec {
   double loop_gain = 0.0;     ///< V/A, current-loop proportional gain
   double max_voltage = 0.0;   ///< V, supply; 0: not given
   double max_current = 0.0;   ///< A, amplifier output limit; 0: not given
+  /// s, >= 0: PWM and current-sensing delay from the command to the current
+  /// loop (a pure delay e^{-s delay} in front of ic/u; about half a PWM period
+  /// plus the current filter's group delay). Frequency responses use it
+  /// exactly; a continuous eigen-analysis by a Pade approximant of
+  /// `delay_order` (the system layer, system/closed_loop.h); a sampled-data
+  /// loop exactly, with the controller's computation delay.
+  double delay = 0.0;
+  int delay_order = 4;
 };
 
 /// Amplifier acting on a given coil (its R and L). With the PI zero on the coil

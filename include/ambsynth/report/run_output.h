@@ -35,6 +35,17 @@ std::string HashText(const std::string& text);
 void WriteStaged(const std::string& dir,
                  const std::function<void(const std::string& stage)>& write);
 
+/// The verdict of a run in a few lines for the console (and the report's key
+/// results): the closed loop stable or unstable over the speed range with the
+/// worst mode, the sensitivity zone (or "not applicable"), the peak coil
+/// voltage and current against their limits, the orbit against the clearance.
+/// `ok` false marks a line an engineer must not sign (printed as an error).
+struct VerdictLine {
+  bool ok = true;
+  std::string text;
+};
+std::vector<VerdictLine> VerdictLines(const Study& study, const RunResults& results);
+
 /// Writes all tables, summary.json and report.html (report/html_report.h; a
 /// report failure is only a warning) to `dir` (replacing an existing run there).
 void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& results,

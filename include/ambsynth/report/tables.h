@@ -30,10 +30,15 @@ void WriteCampbellCsv(const std::string& path, const CampbellResult& campbell,
 /// The same with several parts (open and closed loop) in one file.
 void WriteCampbellCsv(const std::string& path,
                       const std::vector<std::pair<const CampbellResult*, std::string>>& parts);
-/// stability.csv: speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,
-///                max_stable_freq_hz,stable
+/// stability.csv: the verdict per speed over every retained mode (columns in
+/// results/README.md).
 void WriteStabilityCsv(const std::string& path, const std::vector<double>& speeds,
                        const std::vector<StabilityMetrics>& stability);
+/// closed_loop_modes.csv: every retained closed-loop mode at every speed with
+/// its loop-gain peak, stabilisation and exclusion (results/README.md);
+/// `axis_names` names loop_gain_axis ("brg_left.x", ...).
+void WriteClosedLoopModesCsv(const std::string& path, const CampbellResult& closed_campbell,
+                             const std::vector<std::string>& axis_names);
 /// sensitivity.csv / bode_controller.csv: bearing,axis,freq_hz,magnitude,phase_deg
 void WriteAxisResponseCsv(const std::string& path, const std::vector<AxisResponse>& responses);
 /// frequency_response.csv: input,output,freq_hz,magnitude,phase_deg
@@ -41,7 +46,12 @@ void WritePairResponseCsv(const std::string& path, const std::vector<AxisRespons
 /// harmonic_response.csv, waterfall.csv, voltage_margin.csv, current_margin.csv,
 /// displacement_margin.csv (results/README.md).
 void WriteHarmonicResponseCsvs(const std::string& dir, const HarmonicResponseResult& r);
-/// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone
+/// margins.csv: bearing,axis,kind,freq_hz,margin,valid; kind phase_margin_deg (at
+/// each gain crossing), gain_margin_db (at each phase crossing), disk_margin,
+/// disk_gain_margin_db, disk_phase_margin_deg (analysis/frequency_response.h).
+void WriteMarginsCsv(const std::string& path, const std::vector<LoopMargins>& margins, bool valid);
+/// sensitivity_peaks.csv: bearing,axis,peak,peak_db,freq_hz,zone (empty and
+/// zone n/a when the loop is unstable at that speed)
 void WriteSensitivityPeaksCsv(const std::string& path, const std::vector<SensitivityPeak>& peaks);
 /// speed_rpm,bearing,axis,peak,peak_db,freq_hz,zone (analysis sensitivity, peak_speeds).
 void WriteSensitivitySpeedsCsv(

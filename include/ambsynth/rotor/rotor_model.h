@@ -7,6 +7,31 @@
 // and housing 127-137 come out as three bodies in that order). Only bodies
 // with `spinning = true` receive Omega G.
 //
+// Structural (material) damping. Each body may carry Rayleigh damping of its
+// own elements (or imported M and K): C_body = alpha M_body + beta K_body
+// (BodySpec::mass_damping alpha in 1/s, BodySpec::stiffness_damping beta in
+// s; disks, point masses and springs are not part of M_body, K_body). On a
+// non-spinning body C_body simply adds to C. On a spinning body it is
+// internal damping: it resists the velocity seen in the frame that rotates
+// with the body. Per node the pairs (x, y) and (a, b) both turn like plane
+// vectors under the spin about +z, so with
+//   J = blockdiag over the nodes of [[0, -1], [1, 0]] on (x, y) and on (a, b)
+// the velocity in the rotating frame, expressed in fixed axes, is
+// q' - Omega J q. An axisymmetric body's C_body commutes with J (J C = C J),
+// so the internal force in the fixed frame is -C_body (q' - Omega J q) and
+//   M q'' + (C + Omega G) q' + (K + Omega Kc) q = f,   Kc = -C_body J
+// summed over the spinning bodies with damping. Kc is skew-symmetric
+// (Kc^T = -J^T C_body = J C_body = C_body J = -Kc): a circulatory stiffness,
+// which feeds energy into forward whirl slower than the spin (it damps whirl
+// faster than the spin and backward whirl). Check: the Jeffcott rotor in
+// z = x + i y,
+//   m z'' + (ci + ce) z' + (k - i Omega ci) z = 0,
+// has a root on the imaginary axis at lambda = i wn, wn = sqrt(k / m), when
+// (ci + ce) wn = Omega ci, i.e. it turns unstable in forward whirl above the
+// onset speed Omega = wn (1 + ce / ci). Mass-proportional internal damping
+// (alpha on a spinning body) also damps rigid-body motion relative to the
+// rotating frame; it is offered for completeness and is rarely physical.
+//
 // Connections: rigid disks and point masses at nodes, translational (and
 // optional tilting) springs and dampers from a node to ground or between any
 // two nodes (also across bodies), and fixed DOFs. Fixed DOFs are removed by
@@ -70,11 +95,16 @@ struct BodySpec {
   double z0 = 0.0;  ///< m, position of the first node
   std::vector<SectionSpec> sections;
   std::optional<ImportedMatrices> imported;
-  /// Stiffness-proportional structural damping C = beta K of the body's own
-  /// elements (s), e.g. beta = 2 zeta / omega for a damping ratio zeta at omega.
-  /// Non-spinning bodies only: internal damping of a spinning body acts in the
-  /// rotating frame and needs its circulatory term, which ambsynth does not model.
+  /// Rayleigh structural damping of the body's own elements (or imported M
+  /// and K): C_body = mass_damping M_body + stiffness_damping K_body, both >= 0.
+  /// stiffness_damping = beta (s), e.g. beta = 2 zeta / omega for a damping
+  /// ratio zeta at omega (or eta / omega for a loss factor eta read as its
+  /// equivalent viscous damping at omega); mass_damping = alpha (1/s). On a
+  /// spinning body this is internal damping with the circulatory stiffness
+  /// Omega Kc, Kc = -C_body J (header comment; RotorModel::Kc). An imported C
+  /// is taken as given, in the fixed frame, without a circulatory term.
   double stiffness_damping = 0.0;
+  double mass_damping = 0.0;
 
   int NodeCount() const;
 };
@@ -131,6 +161,9 @@ class RotorModel {
  public:
   /// Assembles. Throws std::invalid_argument for an inconsistent spec (the
   /// config loader reports user errors with file:line before this).
+  /// @throws std::invalid_argument also for a damped spinning imported body
+  ///   whose DOF map has x but not y (or a but not b) of a node, or the
+  ///   reverse: the circulatory term is not defined for such a body.
   explicit RotorModel(RotorModelSpec spec);
 
   const RotorModelSpec& spec() const { return spec_; }
@@ -143,6 +176,11 @@ class RotorModel {
   const SparseMatrixD& K() const { return K_; }
   const SparseMatrixD& C() const { return C_; }
   const SparseMatrixD& G() const { return G_; }
+  /// Circulatory stiffness per unit spin speed (dof x dof, skew-symmetric):
+  /// K(Omega) = K + Omega Kc, Kc = -C_body J summed over the spinning bodies
+  /// with structural damping (header comment). Zero (no entries) when no
+  /// spinning body has damping.
+  const SparseMatrixD& Kc() const { return Kc_; }
   /// Stiffness and damping without springs (elements and imported bodies only).
   const SparseMatrixD& KElements() const { return K_elements_; }
   const SparseMatrixD& CElements() const { return C_elements_; }
@@ -170,7 +208,7 @@ class RotorModel {
   RotorModelSpec spec_;
   std::vector<NodeInfo> node_info_;
   std::vector<int> body_first_node_;
-  SparseMatrixD M_, K_, C_, G_, K_elements_, C_elements_;
+  SparseMatrixD M_, K_, C_, G_, K_elements_, C_elements_, Kc_;
   std::vector<int> free_dofs_;
   std::vector<std::string> warnings_;
 };

@@ -12,9 +12,11 @@
 //     turns, gap, pole_area, pole_angle, bias_current,
 //     iron_path_length, iron_relative_permeability, saturation_flux_density,
 //     max_current, max_control_current, current_density_limit, static_load, axes,
+//     eddy_current_corner (a frequency; optional first-order lag of the force),
 //     winding: {resistance} | {wire_diameter | wire_gauge, mean_turn_length,
 //                              temperature ("20 degC" or "293.15 K"), fill_factor}
-//   amplifier:    {gain (A/V), bandwidth (Hz) | loop_gain (V/A), max_voltage, max_current}
+//   amplifier:    {gain (A/V), bandwidth (Hz) | loop_gain (V/A), max_voltage, max_current,
+//                  delay (s, PWM and current sensing), delay_order (Pade, default 4)}
 //   sensor:       {gain (V/m), bandwidth (Hz)}  for both axes, or
 //   sensor_x / sensor_y: {gain, bandwidth, node, reference_node (number or
 //                 "ground"), angle (default 0 for x, 90 deg for y)}

@@ -6,12 +6,22 @@
 // Metrics (absent when the analysis did not run):
 //   stability.stable (1/0), stability.min_damping_ratio,
 //   stability.spectral_abscissa_max_per_s, stability.max_stable_freq_hz,
-//   stability.unstable_above_band_max, closed_loop.states,
+//   (the verdict over every retained mode not excluded, analysis/closed_loop_modal.h),
+//   stability.unstable_modes_max (most unstable modes at one speed),
+//   stability.unstable_speeds, closed_loop.states,
 //   stability.ks_min_damping_ratio and stability.ks_abscissa_per_s (smooth
-//   Kreisselmeier-Steinhauser aggregates over all in-band modes and speeds, for
+//   Kreisselmeier-Steinhauser aggregates over the same modes and speeds, for
 //   Ipopt; the plain min/max are non-smooth where the extreme mode changes, so
 //   derivative-free optimisers should use those, gradient-based ones these),
-//   sensitivity.peak_max, voltage.peak_max_V, voltage.margin_min,
+//   sensitivity.peak_max (absent when the loop is unstable at a sensitivity
+//   speed), voltage.peak_max_V, voltage.margin_min (these and the current,
+//   force and displacement ones absent unless every harmonic-response speed
+//   has a steady state; harmonic.invalid_speeds counts those without),
+//   voltage.top_speed_peak_V and voltage.top_speed_dominant_harmonic (at the
+//   top harmonic-response speed), controller.gain_peak_ratio and
+//   controller.gain_peak_hz (the first axis's controller at the top speed as the
+//   loop sees it: its largest gain from 10 Hz to 10 kHz or Nyquist over its gain
+//   at 10 Hz, and where),
 //   current.peak_max_A, current.margin_min, force.demand_ratio_max (peak
 //   force demand over load capacity), displacement.ratio_max,
 //   actuator.load_capacity_N (smallest over bearings), actuator.copper_loss_W

@@ -36,13 +36,16 @@ struct RunResults {
   int closed_loop_reduced_states = 0;
   int closed_loop_modes = 0, closed_loop_check_modes = 0;
   double closed_loop_band_hz = 0.0;
+  std::vector<ModeExclusion> closed_loop_exclusions;
   double closed_loop_convergence = 0.0;  ///< max relative change between the two levels
   double closed_loop_backward_error = 0.0;
   double sensitivity_speed = 0.0;
   std::vector<AxisResponse> sensitivity, controller_bode, loop_gain, compliance;
-  std::vector<AxisResponse> pair_responses;  ///< analysis frequency_response
-  HarmonicResponseResult harmonic;           ///< analysis harmonic_response
-  std::vector<SensitivityPeak> sensitivity_peaks;
+  std::vector<AxisResponse> pair_responses;        ///< analysis frequency_response
+  HarmonicResponseResult harmonic;                 ///< analysis harmonic_response
+  std::vector<SensitivityPeak> sensitivity_peaks;  ///< refined (frequency_response.h)
+  bool sensitivity_valid = true;                   ///< the loop is stable at sensitivity_speed
+  std::vector<LoopMargins> margins;                ///< per axis at sensitivity_speed
   /// analysis sensitivity, peak_speeds: the peaks at each further speed.
   std::vector<std::pair<double, std::vector<SensitivityPeak>>> sensitivity_speed_peaks;
 };
@@ -60,6 +63,12 @@ struct ClosedLoopSetup {
 class AnalysisCache;
 ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache = nullptr);
 ClosedLoopModalOptions MakeClosedLoopOptions(const Study& study);
+/// The top of every speed range of the study's closed-loop analyses (rad/s).
+double MaxClosedLoopSpeed(const Study& study);
+/// Warnings about the closed-loop verdict of a run: unstable speeds and the
+/// worst mode, an unconverged verdict, refused exclusions and unstable modes
+/// that an exclusion takes out.
+void ClosedLoopVerdictWarnings(const RunResults& res, std::vector<std::string>* warnings);
 
 /// Options of the modal solver derived from a study's numerics and a band.
 ModalOptions MakeModalOptions(const Study& study, double max_frequency_hz);
@@ -89,6 +98,7 @@ class AnalysisCache {
   struct Structure {
     std::shared_ptr<const RotorModel> model;
     SparseMatrixD M, K, C, G;
+    SparseMatrixD Kc;  ///< circulatory stiffness per unit speed; empty when zero
     std::vector<int> free_index;
   };
   /// The whole model (bearings as their equivalent springs), keyed by the

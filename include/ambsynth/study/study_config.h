@@ -7,7 +7,18 @@
 //     name
 //     materials: [{name, E, nu | G, density}]
 //     bodies:    [{name, spinning, mass: consistent|lumped, z0,
-//                  damping: {ratio, at} (non-spinning: C = (2 ratio / at) K),
+//                  damping: structural (Rayleigh) damping C_body = alpha M + beta K of
+//                    the body's elements, exactly one of
+//                    {ratio, at}          beta = 2 ratio / at (0 <= ratio < 1, at > 0)
+//                    {loss_factor, at}    beta = loss_factor / at: the loss factor eta
+//                                         read as its equivalent viscous damping at
+//                                         `at` (ratio eta / 2 there, 0 <= eta < 2)
+//                    {alpha, beta}        either or both (alpha in 1/s, beta in s, >= 0)
+//                    {ratio: [z1, z2], at: [f1, f2]}  Rayleigh through both points,
+//                                         z_i = alpha / (2 w_i) + beta w_i / 2 (f1 != f2,
+//                                         alpha, beta >= 0);
+//                    on a spinning body it is internal damping and also gives the
+//                    circulatory stiffness Omega Kc, Kc = -C_body J (rotor/rotor_model.h),
 //                  sections: [{length, outer_diameter, inner_diameter, material,
 //                              elements, shear_coefficient, added_mass_per_length}]
 //                  | import: {M, K, C, G, dof_map}}]
@@ -19,13 +30,19 @@
 //     bearings:  [{name, rotor_node, stator_node, include: ../bearings/X.yaml, ...}]
 //                magnetic bearings, see study/bearing_config.h; one with
 //                `equivalent_pd` also becomes a spring of its name
-//   numerics: {modes, check_modes, modal_shift, refine, short_element_ratio}
+//   numerics: {modes, check_modes, closed_loop_check_modes, modal_shift, refine,
+//              short_element_ratio, sampled_data: exact | delay_model}
 //   analyses:
 //     modal:           {speed | speeds, max_frequency, shapes}
 //     campbell:        {speeds, max_frequency, mac_threshold}
 //     critical_speeds: {harmonics: [1, 2, ...]}
 //     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
-//     closed_loop:     {speeds: GRID, band, mac_threshold}   (needs `controllers`)
+//     closed_loop:     {speeds: GRID, band, mac_threshold,   (needs `controllers`)
+//                       exclude: [{above, below, label, reason, max_loop_gain_db}]}
+//                      the verdict covers every retained mode; an exclusion
+//                      (frequency range in Hz and/or label, a reason required)
+//                      takes a mode out only when |L| < max_loop_gain_db
+//                      (default -6 dB) around it (analysis/closed_loop_modal.h)
 //     sensitivity:     {speed, frequencies: GRID}            (needs `controllers`)
 //     frequency_response: {speed, frequencies: GRID, pairs: [{input, output}]}
 //                      named signals of system/closed_loop.h (needs `controllers`)
@@ -45,6 +62,7 @@
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
+#include "ambsynth/analysis/closed_loop_modal.h"
 #include "ambsynth/analysis/frequency_response.h"
 #include "ambsynth/analysis/harmonic_response.h"
 #include "ambsynth/control/controller.h"
@@ -83,8 +101,10 @@ struct UcsSpec {
 struct ClosedLoopAnalysisSpec {
   bool enabled = false;
   std::vector<double> speeds;  ///< rad/s
-  double band_hz = 0.0;        ///< stability band; 0: default
+  double band_hz = 0.0;        ///< band of the modal basis; 0: default
   double mac_threshold = 0.5;
+  /// Modes left out of the verdict when gain-stabilised (closed_loop_modal.h).
+  std::vector<ModeExclusion> exclusions;
 };
 
 struct SensitivitySpec {
@@ -112,6 +132,11 @@ struct HarmonicResponseSpec {
 struct NumericsSpec {
   int modes = 0;
   int check_modes = 0;
+  /// Finer level of the closed-loop convergence check (> modes); 0: automatic.
+  int closed_loop_check_modes = 0;
+  /// `sampled_data: delay_model`: digital controllers' verdicts from the
+  /// continuous delay model instead of the exact sampled-data loop.
+  bool sampled_data_delay_model = false;
   double modal_shift = 0.0;  ///< (rad/s)^2
   bool refine = true;
 };

@@ -3,8 +3,10 @@
 //
 // Structure (free DOFs q, the rotor model without the bearings' equivalent
 // springs):  M q'' + (C + Omega G) q' + K' q = sum_j t_j Ki_j ic_j + B_f f
-// with K' = K - sum_j Ks_j t_j t_j^T: the actuator force F_j = Ki ic_j + Ks r_j
-// along the bearing axis j pulls the rotor further off centre (Ks > 0), i.e. a
+// with K' = K + Omega Kc - sum_j Ks_j t_j t_j^T: Kc is the circulatory
+// stiffness of internal damping of spinning bodies (rotor/rotor_model.h); the
+// actuator force F_j = Ki ic_j + Ks r_j along the bearing axis j pulls the
+// rotor further off centre (Ks > 0), i.e. a
 // negative stiffness. r_j = t_j^T q is the rotor-minus-stator displacement
 // along the axis; t_j has +d at the rotor node and -d at the stator node
 // (reaction), d the axis direction (bearing frame_angle).
@@ -19,8 +21,34 @@
 //  - sensor (gain Gs, first-order bandwidth ws; ideal when 0): the measured
 //    node minus its reference along the sensor direction s_j, plus runout:
 //      ys' = ws (Gs (s_j^T q + runout_j) - ys);
+//  - optional eddy-current lag of the force (actuator eddy_current_corner
+//    we): ie' = we (ic - ie), force Ki ie instead of Ki ic;
+//  - optional anti-alias filter of a digital controller (analog, part of the
+//    sensor path): the controller input is its output plus inject_j;
 //  - controller chain (control/controller.h) realised at Omega (tracking
-//    notches, schedule): input y_j + inject_j, output u_j.
+//    notches, schedule): input y_j + inject_j, output u_j;
+//  - optional amplifier delay (PWM, current sensing; magnetics/bearing.h)
+//    between u_j and the current loop.
+//
+// Two forms (ControllerForm):
+//  - kStates: the controllers' states are in the loop, for the continuous
+//    eigen-analysis. An analog chain as it is; a digital chain by its delay
+//    model (DelayModelController: the analog prototype followed by a Pade
+//    approximant of the sample-and-hold and computation delay T/2 + tau_c),
+//    and the amplifier delay by a Pade approximant. The delay model neglects
+//    Tustin's frequency warping (a block prewarped at w_b responds at w as the
+//    analog one at c_b tan(w T / 2) = w (1 + ((w T)^2 - (w_b T)^2) / 12 + ...):
+//    a relative frequency error up to (w_b T)^2 / 12 well below w_b), the
+//    hold's sinc magnitude (1 - (w T)^2 / 24) and aliasing; its Pade phase
+//    error is below 1e-8 rad for w (T/2 + tau_c) < 0.3. Measured on the rig of
+//    tests/analysis/sampled_data_test.cc (T = 0.1 ms, corners at 6250 and 9090
+//    rad/s): its rigid-body poles 2 % from the exact sampled-data ones.
+//  - kOpen: no controller states and no amplifier delay; inputs
+//    "command_in.<b>.<axis>" (V) drive the amplifiers and "ctrl_in.<b>.<axis>"
+//    is the controller's input. Frequency responses close every axis
+//    algebraically at each frequency with AxisControllerResponse (exact for
+//    analog chains and for the fundamental of sampled-data ones, delays
+//    exact); the sampled-data eigen-analysis discretises this plant.
 //
 // Inputs (in this order): "runout.<b>.<axis>" (m) per sensor, "inject.<b>.<axis>"
 // (V, added at the controller input: for sensitivity and loop gain), then
@@ -59,6 +87,7 @@ struct SignalInfo {
 /// Everything the closed loop is built from, in free-DOF coordinates.
 struct ClosedLoopDefinition {
   SparseMatrixD M, K, C, G;     ///< free-DOF structure without bearing springs
+  SparseMatrixD Kc;             ///< circulatory stiffness per unit speed (free DOFs), may be empty
   std::vector<int> free_index;  ///< full DOF -> free index or -1 (fixed)
   std::vector<BearingSpec> bearings;
   std::vector<ControllerSpec> controllers;  ///< per bearing axis: [2 b + 0] x, [2 b + 1] y
@@ -83,9 +112,26 @@ struct ClosedLoopBlocks {
   int states() const { return 2 * nq() + nw(); }
 };
 
-/// Assembles the loop at spin speed `omega` (rad/s). Throws std::invalid_argument
-/// on inconsistent definitions.
-ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omega);
+enum class ControllerForm { kStates, kOpen };
+
+/// Pade order of the delay model of a digital controller (kStates).
+inline constexpr int kDelayModelPadeOrder = 4;
+
+/// Assembles the loop at spin speed `omega` (rad/s) in `form` (see header).
+/// Throws std::invalid_argument on inconsistent definitions.
+ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omega,
+                                    ControllerForm form = ControllerForm::kStates);
+
+/// The continuous delay model of a chain: itself when analog; for a digital
+/// chain its analog prototype with a Pade delay of T/2 + computation delay.
+ControllerSpec DelayModelController(const ControllerSpec& spec);
+
+/// What the kOpen plant's axis sees at w (rad/s), command_in = K(j w) ctrl_in:
+/// the analog chain ControllerTf(j w), or the digital one
+/// DiscreteControllerTf(e^{j w T}) SampledDataFactor(w) (control/digital.h),
+/// times the amplifier delay e^{-j w delay}.
+std::complex<double> AxisControllerResponse(const ControllerSpec& spec,
+                                            const AmplifierSpec& amplifier, double omega, double w);
 
 /// First-order descriptor form E x' = A x + B u, y = C x + D u with
 /// x = [q; q'; w] and E = blkdiag(I, M, I) (sparse).
@@ -109,10 +155,38 @@ std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::
                                                 const std::vector<int>& inputs,
                                                 const std::vector<int>& outputs);
 
+/// Closed-loop frequency responses of the full model at spin speed `omega`:
+/// the kOpen plant by sparse complex LU per frequency, every axis closed
+/// algebraically with AxisControllerResponse:
+///   u = (I - K P_eu)^-1 K P_ed d,   z = P_zd d + P_zu u.
+/// `inputs` and `outputs` index the kStates signal lists (ClosedLoopInputs /
+/// ClosedLoopOutputs). Result: [frequency][output][input].
+std::vector<Eigen::MatrixXcd> ClosedLoopFrequencyResponse(const ClosedLoopDefinition& def,
+                                                          double omega,
+                                                          const std::vector<double>& w,
+                                                          const std::vector<int>& inputs,
+                                                          const std::vector<int>& outputs);
+
+/// The same at one frequency at a time (the plant assembled once, the sparse
+/// symbolic analysis reused): for searches such as peak refinement.
+class ClosedLoopFrequencyEvaluator {
+ public:
+  ClosedLoopFrequencyEvaluator(const ClosedLoopDefinition& def, double omega,
+                               std::vector<int> inputs, std::vector<int> outputs);
+  ~ClosedLoopFrequencyEvaluator();
+  /// [output][input] at w (rad/s).
+  Eigen::MatrixXcd Evaluate(double w);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The input and output signals of the loop of `def` (names as above, in matrix
 /// order); they depend only on the bearings and the force/output nodes.
 std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
-                                         const std::vector<int>& force_nodes);
+                                         const std::vector<int>& force_nodes,
+                                         ControllerForm form = ControllerForm::kStates);
 std::vector<SignalInfo> ClosedLoopOutputs(const std::vector<BearingSpec>& bearings,
                                           const std::vector<int>& output_nodes);
 
@@ -130,15 +204,19 @@ int FindSignal(const std::vector<SignalInfo>& list, const std::string& name);
 namespace ambsynth {
 
 /// Steady-state harmonic responses of the loop of one speed at frequencies w,
-/// on the second-order form (no first-order linearisation of the structure):
+/// on the second-order form of the kOpen plant (no first-order linearisation
+/// of the structure):
 ///   [ K' - w^2 M + j w D        -Fw      ] [q]   [Fu]
-///   [ -(Awq + j w Awv)      j w I - Aw   ] [w] = [Bw] u
-///   y = (Cq + j w Cv) q + Cw w + Du u,
+///   [ -(Awq + j w Awv)      j w I - Aw   ] [w] = [Bw] [d; command_in]
+///   y = (Cq + j w Cv) q + Cw w + Du [d; command_in],
 /// by sparse complex LU (UMFPACK) whose symbolic analysis is done once and
-/// reused for every frequency of this speed.
+/// reused for every frequency of this speed; the controllers are closed per
+/// frequency as in ClosedLoopFrequencyResponse. `blocks` must be the kOpen
+/// assembly of `def` at its speed; inputs and outputs of Solve are those of
+/// the kStates loop (the disturbance inputs, without command_in).
 class HarmonicSolver {
  public:
-  explicit HarmonicSolver(const ClosedLoopBlocks& blocks);
+  HarmonicSolver(const ClosedLoopDefinition& def, const ClosedLoopBlocks& blocks);
   ~HarmonicSolver();
   /// Outputs (ny x k) for k complex input phasor vectors (nu x k) at w (rad/s).
   Eigen::MatrixXcd Solve(double w, const Eigen::MatrixXcd& inputs);
@@ -146,6 +224,7 @@ class HarmonicSolver {
 
  private:
   struct Impl;
+  const ClosedLoopDefinition& def_;
   const ClosedLoopBlocks& b_;
   std::unique_ptr<Impl> impl_;
 };
