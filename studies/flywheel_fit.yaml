@@ -10,8 +10,9 @@
 # library and checks the modulus against the closed-form (549.16/549.253)^2.
 #
 # Run:  ambsynth run studies/flywheel_fit.yaml --out /tmp/flywheel_fit   (about 5 s)
-# Expect (summary.json `fit`): E = 199.93 GPa, Kp = 6.0006, residuals ~1e-13
-# (65 model evaluations, 15 Ceres iterations);
+# Expect (summary.json `fit`): E = 199.93 GPa, Kp = 6.0006, residuals ~1e-12
+# (55 model evaluations, 11 Ceres iterations; the rotor's material damping,
+# added to the model since, shifts the damped frequencies by parts in 1e7);
 # best_overrides.txt holds the fitted values for other studies (--set-file).
 study:
   name: flywheel_fit

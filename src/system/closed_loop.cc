@@ -475,36 +475,57 @@ SparseStateSpace ToStateSpace(const Descriptor& d) {
   return s;
 }
 
+namespace {
+
+// H(j w) = C (j w E - A)^-1 B + D of a descriptor for selected inputs and
+// outputs, one frequency at a time; the sparse symbolic analysis is reused.
+class DescriptorSolver {
+ public:
+  using SparseMatrixC = Eigen::SparseMatrix<cd>;
+  DescriptorSolver(const Descriptor& d, const std::vector<int>& inputs,
+                   const std::vector<int>& outputs)
+      : E_(d.E.cast<cd>()), A_(d.A.cast<cd>()) {
+    const long nu = static_cast<long>(inputs.size()), ny = static_cast<long>(outputs.size());
+    B_.resize(d.A.rows(), nu);
+    for (long k = 0; k < nu; ++k)
+      B_.col(k) = Eigen::VectorXd(d.B.col(inputs[static_cast<size_t>(k)])).cast<cd>();
+    C_.resize(ny, d.A.cols());
+    for (long k = 0; k < ny; ++k)
+      C_.row(k) = Eigen::RowVectorXd(d.C.row(outputs[static_cast<size_t>(k)])).cast<cd>();
+    D_.resize(ny, nu);
+    for (long r = 0; r < ny; ++r)
+      for (long c = 0; c < nu; ++c)
+        D_(r, c) = d.D.coeff(outputs[static_cast<size_t>(r)], inputs[static_cast<size_t>(c)]);
+  }
+  Eigen::MatrixXcd Evaluate(double w) {
+    SparseMatrixC P = cd(0.0, w) * E_ - A_;
+    P.makeCompressed();
+    if (!analysed_) {
+      lu_.analyzePattern(P);
+      analysed_ = true;
+    }
+    lu_.factorize(P);
+    if (lu_.info() != Eigen::Success)
+      throw std::runtime_error(fmt::format("frequency response: singular at {} rad/s", w));
+    return C_ * lu_.solve(B_) + D_;
+  }
+
+ private:
+  SparseMatrixC E_, A_;
+  Eigen::MatrixXcd B_, C_, D_;
+  Eigen::UmfPackLU<SparseMatrixC> lu_;
+  bool analysed_ = false;
+};
+
+}  // namespace
+
 std::vector<Eigen::MatrixXcd> FrequencyResponse(const Descriptor& d, const std::vector<double>& w,
                                                 const std::vector<int>& inputs,
                                                 const std::vector<int>& outputs) {
-  using SparseMatrixC = Eigen::SparseMatrix<cd>;
+  DescriptorSolver solver(d, inputs, outputs);
   std::vector<Eigen::MatrixXcd> out;
-  const SparseMatrixC E = d.E.cast<cd>(), A = d.A.cast<cd>();
-  Eigen::MatrixXcd B(d.A.rows(), inputs.size());
-  for (size_t k = 0; k < inputs.size(); ++k)
-    B.col(k) = Eigen::VectorXd(d.B.col(inputs[k])).cast<cd>();
-  Eigen::MatrixXcd C(outputs.size(), d.A.cols());
-  for (size_t k = 0; k < outputs.size(); ++k)
-    C.row(k) = Eigen::RowVectorXd(d.C.row(outputs[k])).cast<cd>();
-  Eigen::MatrixXcd D(outputs.size(), inputs.size());
-  for (size_t r = 0; r < outputs.size(); ++r)
-    for (size_t c = 0; c < inputs.size(); ++c) D(r, c) = d.D.coeff(outputs[r], inputs[c]);
-  Eigen::UmfPackLU<SparseMatrixC> lu;
-  bool analysed = false;
-  for (double wk : w) {
-    SparseMatrixC P = cd(0.0, wk) * E - A;
-    P.makeCompressed();
-    if (!analysed) {
-      lu.analyzePattern(P);
-      analysed = true;
-    }
-    lu.factorize(P);
-    if (lu.info() != Eigen::Success)
-      throw std::runtime_error(fmt::format("frequency response: singular at {} rad/s", wk));
-    Eigen::MatrixXcd X = lu.solve(B);
-    out.push_back(C * X + D);
-  }
+  out.reserve(w.size());
+  for (double wk : w) out.push_back(solver.Evaluate(wk));
   return out;
 }
 
@@ -550,70 +571,34 @@ Eigen::MatrixXcd CloseLoops(const Eigen::VectorXcd& K, const Eigen::MatrixXcd& P
 }  // namespace
 
 struct ClosedLoopFrequencyEvaluator::Impl {
-  using SparseMatrixC = Eigen::SparseMatrix<cd>;
   const ClosedLoopDefinition& def;
   double omega;
-  Descriptor d;
-  AxisClosure closure;
-  long nu = 0, ny = 0, na = 0;
-  SparseMatrixC E, A;
-  Eigen::MatrixXcd B, C, D;
-  Eigen::UmfPackLU<SparseMatrixC> lu;
-  bool analysed = false;
+  long nu, ny, na;
+  DescriptorSolver solver;  // the kOpen plant, inputs + command_in, outputs + ctrl_in
+
+  // The kOpen plant's solver for `inputs` / `outputs` plus the closure's signals.
+  static std::unique_ptr<Impl> Make(const ClosedLoopDefinition& def, double omega,
+                                    std::vector<int> inputs, std::vector<int> outputs) {
+    const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega, ControllerForm::kOpen));
+    const AxisClosure c = FindClosure(def, d.inputs, d.outputs);
+    const long nu = static_cast<long>(inputs.size()), ny = static_cast<long>(outputs.size());
+    inputs.insert(inputs.end(), c.command.begin(), c.command.end());
+    outputs.insert(outputs.end(), c.ctrl_in.begin(), c.ctrl_in.end());
+    return std::unique_ptr<Impl>(new Impl{def, omega, nu, ny, static_cast<long>(c.command.size()),
+                                          DescriptorSolver(d, inputs, outputs)});
+  }
 };
 
 ClosedLoopFrequencyEvaluator::ClosedLoopFrequencyEvaluator(const ClosedLoopDefinition& def,
                                                            double omega, std::vector<int> inputs,
                                                            std::vector<int> outputs)
-    : impl_(new Impl{def,
-                     omega,
-                     ToDescriptor(AssembleClosedLoop(def, omega, ControllerForm::kOpen)),
-                     {},
-                     0,
-                     0,
-                     0,
-                     {},
-                     {},
-                     {},
-                     {},
-                     {},
-                     {},
-                     false}) {
-  Impl& m = *impl_;
-  m.closure = FindClosure(def, m.d.inputs, m.d.outputs);
-  m.nu = static_cast<long>(inputs.size());
-  m.ny = static_cast<long>(outputs.size());
-  m.na = static_cast<long>(m.closure.command.size());
-  inputs.insert(inputs.end(), m.closure.command.begin(), m.closure.command.end());
-  outputs.insert(outputs.end(), m.closure.ctrl_in.begin(), m.closure.ctrl_in.end());
-  m.E = m.d.E.cast<cd>();
-  m.A = m.d.A.cast<cd>();
-  m.B.resize(m.d.A.rows(), static_cast<long>(inputs.size()));
-  for (size_t k = 0; k < inputs.size(); ++k)
-    m.B.col(static_cast<long>(k)) = Eigen::VectorXd(m.d.B.col(inputs[k])).cast<cd>();
-  m.C.resize(static_cast<long>(outputs.size()), m.d.A.cols());
-  for (size_t k = 0; k < outputs.size(); ++k)
-    m.C.row(static_cast<long>(k)) = Eigen::RowVectorXd(m.d.C.row(outputs[k])).cast<cd>();
-  m.D.resize(static_cast<long>(outputs.size()), static_cast<long>(inputs.size()));
-  for (size_t r = 0; r < outputs.size(); ++r)
-    for (size_t c = 0; c < inputs.size(); ++c)
-      m.D(static_cast<long>(r), static_cast<long>(c)) = m.d.D.coeff(outputs[r], inputs[c]);
-}
+    : impl_(Impl::Make(def, omega, std::move(inputs), std::move(outputs))) {}
 
 ClosedLoopFrequencyEvaluator::~ClosedLoopFrequencyEvaluator() = default;
 
 Eigen::MatrixXcd ClosedLoopFrequencyEvaluator::Evaluate(double w) {
   Impl& m = *impl_;
-  Impl::SparseMatrixC P = cd(0.0, w) * m.E - m.A;
-  P.makeCompressed();
-  if (!m.analysed) {
-    m.lu.analyzePattern(P);
-    m.analysed = true;
-  }
-  m.lu.factorize(P);
-  if (m.lu.info() != Eigen::Success)
-    throw std::runtime_error(fmt::format("frequency response: singular at {} rad/s", w));
-  const Eigen::MatrixXcd H = m.C * m.lu.solve(m.B) + m.D;
+  const Eigen::MatrixXcd H = m.solver.Evaluate(w);
   const long nu = m.nu, ny = m.ny, na = m.na;
   return CloseLoops(Controllers(m.def, m.omega, w), H.topLeftCorner(ny, nu),
                     H.topRightCorner(ny, na), H.bottomLeftCorner(na, nu),

@@ -1,5 +1,5 @@
 // Harmonic (disturbance) response on the analytic rigid-mass rig of
-// tests/system/closed_loop_test.cc: one node of mass m on one bearing (two
+// testutil/amb_rig.h: one node of mass m on one bearing (two
 // identical axes), coil current loop with back-EMF, first-order sensor, P + D
 // chain. Closed forms per axis (written out by hand):
 //   X = F / (m s^2 - Ks - Ki [Kpa ga C Hs / (L s + Kpa) - Kb L s^2 / ((L s + R)(L s + Kpa))])
@@ -17,6 +17,7 @@
 
 #include "ambsynth/control/blocks.h"
 #include "ambsynth/system/closed_loop.h"
+#include "testutil/amb_rig.h"
 
 namespace ambsynth {
 namespace {
@@ -24,60 +25,14 @@ namespace {
 using cd = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
 
-struct Rig {
-  double m = 5.0;
-  ClosedLoopDefinition def;
-  ControllerSpec ctrl;
-  double Ki, Ks, L, R, Kpa, ga, Kb, Gs, ws;
-};
+using ::ambsynth::testing::Rig;
 
+// The shared rig (testutil/amb_rig.h) with an amplifier limit and a catcher
+// clearance for the margins.
 Rig MakeRig() {
-  Rig r;
-  BearingSpec b;
-  b.name = "brg";
-  b.rotor_node = 0;
-  b.actuator.turns = 120;
-  b.actuator.gap = 0.5e-3;
-  b.actuator.pole_area = 3e-4;
-  b.actuator.pole_angle = 22.5 * kPi / 180;
-  b.actuator.bias_current = 2.0;
-  b.actuator.winding.resistance = 0.8;
-  b.amplifier.gain = 0.6;
-  b.amplifier.bandwidth_hz = 1500.0;
-  b.amplifier.max_voltage = 60.0;
-  b.sensor_x.gain = 8000.0;
-  b.sensor_x.bandwidth_hz = 5000.0;
-  b.sensor_y = b.sensor_x;
-  b.sensor_y.angle = 0.5 * kPi;
-  b.catcher_clearance = 0.25e-3;
-  r.ctrl.kp = 3.0;
-  r.ctrl.tau_p = 1.0 / (2 * kPi * 1000.0);
-  r.ctrl.kd = 0.004;
-  r.ctrl.tau_d = 1.0 / (2 * kPi * 1500.0);
-  ClosedLoopDefinition& d = r.def;
-  d.M = SparseMatrixD(2, 2);
-  d.M.insert(0, 0) = r.m;
-  d.M.insert(1, 1) = r.m;
-  d.K = SparseMatrixD(2, 2);
-  d.C = SparseMatrixD(2, 2);
-  d.G = SparseMatrixD(2, 2);
-  d.free_index = {0, 1, -1, -1};
-  d.bearings = {b};
-  d.controllers = {r.ctrl, r.ctrl};
-  d.force_nodes = {0};
-  d.output_nodes = {0};
-  d.nodes = 1;
-  const Actuator act(b.actuator);
-  const Amplifier amp(b.amplifier, act.Resistance(), act.Inductance());
-  r.Ki = act.Ki();
-  r.Ks = act.Ks();
-  r.L = act.Inductance();
-  r.R = act.Resistance();
-  r.Kpa = amp.LoopGain();
-  r.ga = b.amplifier.gain;
-  r.Kb = act.BackEmfCoefficient();
-  r.Gs = b.sensor_x.gain;
-  r.ws = 2 * kPi * b.sensor_x.bandwidth_hz;
+  Rig r = ::ambsynth::testing::MakeRig();
+  r.def.bearings[0].amplifier.max_voltage = 60.0;
+  r.def.bearings[0].catcher_clearance = 0.25e-3;
   return r;
 }
 
