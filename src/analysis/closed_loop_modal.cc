@@ -675,9 +675,13 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
     if (std::isfinite(md.convergence_change))
       st.max_convergence_change = std::max(st.max_convergence_change, md.convergence_change);
     res.max_backward_error = std::max(res.max_backward_error, md.backward_error);
-    if (md.exclusion >= 0 && !md.excluded) ++st.refused;
+    if (md.exclusion >= 0 && !md.excluded) {
+      ++st.refused;
+      st.refused_hz.push_back(md.freq_hz);
+    }
     if (md.excluded) {
       ++st.excluded;
+      st.excluded_hz.push_back(md.freq_hz);
       if (md.unstable) ++st.excluded_unstable;
       continue;
     }

@@ -98,17 +98,22 @@ void WriteStabilityCsv(const std::string& path, const std::vector<double>& speed
       "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,min_logdec,max_stable_freq_hz,stable,"
       "unstable_modes,lowest_unstable_hz,worst_mode_hz,worst_mode_label,worst_damping_ratio,"
       "retained_modes,excluded,excluded_unstable,refused,check_unstable_modes,verdict_converged,"
-      "max_convergence_change,undecided");
+      "max_convergence_change,undecided,excluded_hz,refused_hz");
+  const auto list = [](const std::vector<double>& f) {
+    std::string out;
+    for (double x : f) out += (out.empty() ? "" : ";") + fmt::format("{:.6g}", x);
+    return out;
+  };
   for (size_t i = 0; i < st.size(); ++i) {
     const StabilityMetrics& s = st[i];
     csv.Line(fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3e},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3e},{},{},{}",
         G(RadPerSecToRpm(speeds[i])), G(s.spectral_abscissa), G(s.min_damping_ratio),
         G(s.min_logdec), G(s.max_stable_freq_hz), s.stable ? "true" : "false", s.unstable_modes,
         s.unstable_modes > 0 ? G(s.lowest_unstable_hz) : std::string(), G(s.worst_freq_hz),
         s.worst_label, G(s.worst_damping_ratio), s.modes, s.excluded, s.excluded_unstable,
         s.refused, s.check_unstable_modes, s.verdict_converged ? "true" : "false",
-        s.max_convergence_change, s.undecided));
+        s.max_convergence_change, s.undecided, list(s.excluded_hz), list(s.refused_hz)));
   }
 }
 

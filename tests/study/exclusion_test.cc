@@ -124,6 +124,11 @@ TEST(Exclusion, GainStabilisedModeIsExcludedAndListed) {
   EXPECT_EQ(at20k["excluded"], "2");
   EXPECT_EQ(at20k["excluded_unstable"], "1");
   EXPECT_EQ(at20k["refused"], "0");
+  // Listed by frequency: the wheel's backward and forward whirl.
+  const std::string hz = at20k["excluded_hz"];
+  ASSERT_NE(hz.find(';'), std::string::npos) << hz;
+  for (const std::string& f : {hz.substr(0, hz.find(';')), hz.substr(hz.find(';') + 1)})
+    EXPECT_NEAR(std::stod(f), kWheelHz, 0.03 * kWheelHz) << hz;
   const nlohmann::json ex = Summary(out)["stability"]["exclusions"];
   ASSERT_EQ(ex.size(), 1u);
   EXPECT_EQ(ex[0]["reason"], reason);

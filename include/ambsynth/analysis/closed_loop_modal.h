@@ -121,7 +121,8 @@ struct StabilityMetrics {
   int excluded = 0;                 ///< modes out of the verdict by a justified exclusion
   int excluded_unstable = 0;        ///< of which unstable (an instability the loop cannot touch)
   int refused = 0;                  ///< matched an exclusion but not gain-stabilised: kept in
-  int check_unstable_modes = 0;     ///< unstable modes of the finer level (not matched to excluded)
+  std::vector<double> excluded_hz, refused_hz;  ///< their frequencies (Hz), ascending
+  int check_unstable_modes = 0;  ///< unstable modes of the finer level (not matched to excluded)
   bool verdict_converged = true;
   /// Modes in the verdict whose eigenvalue moves by at least its distance to
   /// the imaginary axis between the two levels (|d lambda| >= |Re lambda|):
