@@ -19,7 +19,8 @@ set(AMBSYNTH_SLOW_TESTS
     study/export_test.cc
     report/report_test.cc
     engine/codesign_test.cc engine/fit_flywheel_test.cc engine/rootlocus_test.cc
-    engine/sweep_test.cc engine/cache_test.cc)
+    engine/sweep_test.cc engine/cache_test.cc engine/resume_guard_test.cc
+    study/blas_threads_test.cc)
 
 # One executable per layer and tier.
 foreach(layer core rotor magnetics control system analysis study report engine)

@@ -4,7 +4,10 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +15,7 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/files.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/engine/sweep.h"
 #include "ambsynth/report/actuator_report.h"
@@ -24,6 +28,8 @@
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
+extern "C" void openblas_set_num_threads(int);
+
 namespace {
 
 using namespace ambsynth;
@@ -35,7 +41,24 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-void OnSignal(int) { RequestSweepStop(); }
+// First Ctrl-C (or SIGTERM): the sweep stops after its running evaluations;
+// a second one stops now. Either way every finished evaluation is in the
+// store (committed one by one) and --resume continues.
+std::atomic<int> g_signals{0};
+void OnSignal(int) {
+  if (g_signals.fetch_add(1) == 0) {
+    RequestSweepStop();
+    const char msg[] =
+        "\nambsynth: stopping after the running evaluations (press Ctrl-C again to stop now)\n";
+    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, msg, sizeof(msg) - 1);
+  } else {
+    const char msg[] =
+        "\nambsynth: stopped now; the store holds every finished evaluation (continue with "
+        "--resume)\n";
+    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, msg, sizeof(msg) - 1);
+    _exit(130);
+  }
+}
 
 // --set-file FILE: one PATH=VALUE per line (blank lines and lines starting
 // with '#' ignored), e.g. an optimisation's best_overrides.txt. Applied before
@@ -83,6 +106,7 @@ int Validate(const std::string& file, const std::vector<std::string>& sets) {
 
 int Run(const std::string& file, const std::vector<std::string>& sets, std::string out, int jobs,
         bool resume, bool single) {
+  if (!out.empty()) out = NormaliseOutDir(out);
   Study st = LoadStudy(file, sets);
   if (single) {  // --single: the base design's analyses, ignoring sweep/optimize/fit
     st.sweep.enabled = false;
@@ -134,6 +158,7 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
   info.run_id = MakeRunId(info.config_hash);
   info.started = UtcNowIso();
   if (out.empty()) out = (std::filesystem::path("results") / st.name / info.run_id).string();
+  CheckReplaceable(out, "run");  // before the computation, not after it
   spdlog::info("study '{}': running {}", st.name, file);
   RunResults res = RunAnalyses(st);
   for (const auto& w : res.warnings) spdlog::warn("{}", w);
@@ -167,9 +192,11 @@ int ActuatorCommand(const std::string& file, const std::vector<std::string>& set
 
 int Export(const std::string& file, const std::vector<std::string>& sets, double rpm,
            const std::string& out) {
+  const std::string dir = NormaliseOutDir(out);
   Study st = LoadStudy(file, sets);
-  ExportClosedLoop(out, st, RpmToRadPerSec(rpm));
-  std::cout << out << "\n";
+  CheckReplaceable(dir, "export");
+  ExportClosedLoop(dir, st, RpmToRadPerSec(rpm));
+  std::cout << dir << "\n";
   return 0;
 }
 
@@ -196,9 +223,7 @@ int Compare(const std::vector<std::string>& specs, const std::string& format,
     std::cout << text;
     return 0;
   }
-  std::ofstream o(out, std::ios::binary);
-  o << text;
-  if (!o) throw InputError(SourceMark{out, 0, 0}, "cannot write the comparison");
+  WriteFileAtomically(out, text);
   std::cout << out << "\n";
   return 0;
 }
@@ -206,6 +231,11 @@ int Compare(const std::vector<std::string>& specs, const std::string& format,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One BLAS thread in every command: results do not depend on the machine's
+  // core count or OPENBLAS_NUM_THREADS (multi-threaded reductions round
+  // differently; README "Determinism"). Sweeps run evaluations in parallel
+  // instead (--jobs).
+  openblas_set_num_threads(1);
   auto logger = spdlog::stderr_color_mt("ambsynth");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%^%l%$: %v");

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -14,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -21,6 +24,7 @@
 #include <thread>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/files.h"
 #include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/engine/fit.h"
@@ -217,7 +221,7 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
     metrics.push_back(nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics));
     for (const auto& [k, v] : metrics.back().items()) metric_names.insert(k);
   }
-  const fs::path csv_tmp = fs::path(dir) / ".evaluations.csv.tmp";
+  const fs::path csv_tmp = TemporaryName((fs::path(dir) / "evaluations.csv").string(), "tmp");
   {
     std::ofstream f(csv_tmp);
     f << "eval_id,status";
@@ -250,7 +254,7 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
     any_eigs |= details.back().contains("eigenvalues");
   }
   if (any_stability) {
-    const fs::path tmp = fs::path(dir) / ".stability_map.csv.tmp";
+    const fs::path tmp = TemporaryName((fs::path(dir) / "stability_map.csv").string(), "tmp");
     {
       std::ofstream f(tmp);
       for (const auto& v : variables) f << v.name << ",";
@@ -268,7 +272,7 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
     fs::rename(tmp, fs::path(dir) / "stability_map.csv");
   }
   if (any_eigs) {
-    const fs::path tmp = fs::path(dir) / ".root_locus.csv.tmp";
+    const fs::path tmp = TemporaryName((fs::path(dir) / "root_locus.csv").string(), "tmp");
     {
       std::ofstream f(tmp);
       f << "param,value,speed_rpm,real_per_s,imag_rad_per_s,mode\n";
@@ -352,31 +356,175 @@ void CheckVariables(const ConfigNode& root, const std::string& study_file,
     }
 }
 
-// Creates `dir` (or, with resume, reopens it) and returns the run id of its store.
-std::string OpenRun(Store* store, const std::string& dir, const std::string& study,
-                    const std::string& study_file) {
-  std::string run_id = store->Meta("run_id");
-  if (run_id.empty()) {
-    run_id = fs::path(dir).filename().string();
-    store->SetMeta("run_id", run_id);
-    store->SetMeta("study", study);
-    store->SetMeta("study_file", study_file);
-  } else if (store->Meta("study") != study) {
-    throw InputError(
-        SourceMark{"<command line>", 0, 0},
-        fmt::format("--resume: the store in {} belongs to study '{}'", dir, store->Meta("study")),
-        "--out", dir);
+// The study as dotted path -> scalar text (sequence elements by their `name`
+// when they have one, else by index): the fingerprint a resume compares, in a
+// form that names what changed.
+void FlattenTree(const ConfigNode& n, const std::string& path, nlohmann::json* out) {
+  const std::string at = path.empty() ? std::string("(root)") : path;
+  const std::string pre = path.empty() ? std::string() : path + ".";
+  switch (n.kind()) {
+    case ConfigNode::Kind::kNull:
+      (*out)[at] = "~";
+      break;
+    case ConfigNode::Kind::kScalar:
+      (*out)[at] = n.scalar();
+      break;
+    case ConfigNode::Kind::kMap:
+      if (n.entries().empty()) (*out)[at] = "{}";
+      for (const auto& [k, v] : n.entries()) FlattenTree(v, pre + k, out);
+      break;
+    case ConfigNode::Kind::kSeq: {
+      if (n.items().empty()) (*out)[at] = "[]";
+      std::set<std::string> names;
+      for (const auto& item : n.items()) {
+        const ConfigNode* nm = item.IsMap() ? item.Find("name") : nullptr;
+        if (nm && nm->IsScalar()) names.insert(nm->scalar());
+      }
+      const bool by_name = names.size() == n.items().size();
+      for (size_t i = 0; i < n.items().size(); ++i) {
+        const ConfigNode& item = n.items()[i];
+        FlattenTree(item, pre + (by_name ? item.Find("name")->scalar() : std::to_string(i)), out);
+      }
+      break;
+    }
   }
-  return run_id;
 }
 
-void RefuseExistingRun(const std::string& dir, bool resume) {
-  if (fs::exists(dir) && !resume)
-    throw InputError(SourceMark{"<command line>", 0, 0},
-                     fmt::format("run directory {} exists; add --resume to continue it", dir),
-                     "--out", dir);
-  fs::create_directories(dir);
+std::string Quoted(const nlohmann::json& v) {
+  std::string s = v.get<std::string>();
+  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  return "'" + s + "'";
 }
+
+// A run directory owned by this process: the directory rule (README "Output
+// directories"), the lock, the marker, the store and its run id.
+class RunDirectory {
+ public:
+  RunDirectory(const std::string& out, bool resume, const ConfigNode& root,
+               const std::string& study, const std::string& study_file) {
+    dir_ = NormaliseOutDir(out);
+    const fs::path d(dir_);
+    std::error_code ec;
+    if (ContainsCurrentDirectory(dir_))
+      Refuse("is the current directory or one of its parents; name a new directory for the run");
+    const bool existed = fs::exists(d, ec);
+    if (existed && !fs::is_directory(d, ec))
+      Refuse("is a file (--out names a directory); the file was not touched");
+    if (existed && !resume && !fs::is_empty(d, ec))
+      Refuse("exists; add --resume to continue the run stored there, or choose a new directory");
+    if (existed && resume && !fs::is_empty(d, ec)) {
+      const fs::path db = d / "store.sqlite";
+      if (!fs::exists(db, ec))
+        Refuse("holds no sweep, optimisation or fit store (store.sqlite): not a run directory "
+               "to resume");
+      if (!fs::is_regular_file(db, ec)) Refuse("store.sqlite is not a file");
+    }
+    if (!existed && resume)
+      spdlog::info("--resume: {} does not exist; starting the run there", dir_);
+    fs::create_directories(d, ec);
+    if (ec) Refuse("cannot be created: " + ec.message());
+    Lock();
+    if (!resume) {  // another process may have started here between the check and the lock
+      for (const auto& e : fs::directory_iterator(d))
+        if (e.path().filename() != ".lock")
+          Refuse("was filled by another process meanwhile; choose a new directory");
+    }
+    RemoveStaleTemporaries(dir_, "", "tmp");
+    if (!fs::exists(d / kRunMarker)) {
+      std::ofstream(d / kRunMarker) << R"({"kind": "sweep"})" << '\n';
+    }
+    try {
+      store_ = std::make_unique<Store>((d / "store.sqlite").string());
+      store_->Meta("run_id");  // a damaged file fails here
+    } catch (const std::exception& e) {
+      Refuse(fmt::format("the result store store.sqlite cannot be used ({}); nothing was changed",
+                         e.what()));
+    }
+    nlohmann::json tree = nlohmann::json::object();
+    FlattenTree(root, "", &tree);
+    run_id_ = store_->Meta("run_id");
+    if (run_id_.empty()) {
+      run_id_ = d.filename().string();
+      store_->SetMeta("run_id", run_id_);
+      store_->SetMeta("study", study);
+      store_->SetMeta("study_file", study_file);
+      store_->SetMeta("study_tree", tree.dump());
+      return;
+    }
+    if (store_->Meta("study") != study)
+      Refuse(fmt::format("--resume: the store belongs to study '{}', not '{}'",
+                         store_->Meta("study"), study));
+    const std::string stored_text = store_->Meta("study_tree");
+    if (stored_text.empty()) {
+      spdlog::warn("--resume: the store in {} predates study fingerprints; the study cannot be "
+                   "checked against it (it is recorded now)",
+                   dir_);
+      store_->SetMeta("study_tree", tree.dump());
+      return;
+    }
+    const nlohmann::json stored = nlohmann::json::parse(stored_text);
+    std::vector<std::string> changes;
+    for (const auto& [k, v] : stored.items()) {
+      if (!tree.contains(k))
+        changes.push_back(fmt::format("{}: stored {}, now absent", k, Quoted(v)));
+      else if (tree[k] != v)
+        changes.push_back(fmt::format("{}: stored {}, now {}", k, Quoted(v), Quoted(tree[k])));
+    }
+    for (const auto& [k, v] : tree.items())
+      if (!stored.contains(k)) changes.push_back(fmt::format("{}: not stored, now {}", k, Quoted(v)));
+    if (!changes.empty()) {
+      std::string list;
+      for (size_t i = 0; i < changes.size() && i < 5; ++i) list += "\n  " + changes[i];
+      if (changes.size() > 5) list += fmt::format("\n  ... and {} more", changes.size() - 5);
+      Refuse(fmt::format("--resume: the study differs from the one stored there ({} change{}):{}\n"
+                         "a resume continues the same study (with the same --set); run a changed "
+                         "study in a new directory",
+                         changes.size(), changes.size() > 1 ? "s" : "", list));
+    }
+  }
+  ~RunDirectory() {
+    store_.reset();
+    if (lock_fd_ >= 0) close(lock_fd_);  // releases the lock
+  }
+  RunDirectory(const RunDirectory&) = delete;
+  RunDirectory& operator=(const RunDirectory&) = delete;
+
+  Store& store() { return *store_; }
+  const std::string& run_id() const { return run_id_; }
+
+ private:
+  [[noreturn]] void Refuse(const std::string& why) const {
+    throw InputError(SourceMark{"<command line>", 0, 0}, fmt::format("--out {}: {}", dir_, why),
+                     "--out", dir_);
+  }
+
+  // DIR/.lock, held (flock) while this process runs; released by the kernel
+  // when it exits however it exits, so a killed run never leaves it taken.
+  void Lock() {
+    const std::string path = (fs::path(dir_) / ".lock").string();
+    lock_fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0) Refuse("cannot create the lock file .lock");
+    if (flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {0};
+      const ssize_t n = pread(lock_fd_, buf, sizeof(buf) - 1, 0);
+      std::string pid = n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string("?");
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      close(lock_fd_);
+      lock_fd_ = -1;
+      Refuse(fmt::format("is in use by another ambsynth process (pid {}); one process runs a run "
+                         "directory at a time",
+                         pid));
+    }
+    const std::string me = std::to_string(static_cast<long>(getpid())) + "\n";
+    if (ftruncate(lock_fd_, 0) != 0 || pwrite(lock_fd_, me.data(), me.size(), 0) < 0)
+      spdlog::warn("cannot record the pid in {}", path);
+  }
+
+  std::string dir_;
+  int lock_fd_ = -1;
+  std::unique_ptr<Store> store_;
+  std::string run_id_;
+};
 
 }  // namespace
 
@@ -453,9 +601,7 @@ nlohmann::json SummaryHeader(const std::string& study, const std::string& run_id
 
 // summary.json, written last and renamed into place (readers never see half).
 void WriteSummary(const std::string& dir, const nlohmann::json& j) {
-  const fs::path tmp = fs::path(dir) / ".summary.json.tmp";
-  std::ofstream(tmp) << j.dump(2) << '\n';
-  fs::rename(tmp, fs::path(dir) / "summary.json");
+  WriteFileAtomically((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
 }
 
 }  // namespace
@@ -472,9 +618,9 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const SweepSpec& spec = base.sweep;
   const auto candidates = SweepCandidates(spec);
   CheckVariables(root, study_file, spec.variables, 0, "sweep");
-  RefuseExistingRun(dir, opt.resume);
-  Store store((fs::path(dir) / "store.sqlite").string());
-  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
+  RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
+  Store& store = run_dir.store();
+  const std::string run_id = run_dir.run_id();
   const std::set<int> done = store.Completed(run_id);
   SweepSummary sum;
   sum.total = static_cast<int>(candidates.size());
@@ -647,7 +793,7 @@ void UntilStopped(F&& search, SweepSummary* sum) {
 // design alone (at other resolutions with more --set).
 void WriteBestOverrides(const std::string& dir, const std::vector<SweepVariable>& vars,
                         const nlohmann::json& params) {
-  const fs::path tmp = fs::path(dir) / ".best_overrides.txt.tmp";
+  const fs::path tmp = TemporaryName((fs::path(dir) / "best_overrides.txt").string(), "tmp");
   {
     std::ofstream f(tmp);
     for (const auto& v : vars)
@@ -673,9 +819,9 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     throw std::logic_error("RunOptimization: the study has no optimize block");
   const OptimizeSpec& spec = base.optimize;
   CheckVariables(root, study_file, spec.variables, 2, "optimize");
-  RefuseExistingRun(dir, opt.resume);
-  Store store((fs::path(dir) / "store.sqlite").string());
-  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
+  RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
+  Store& store = run_dir.store();
+  const std::string run_id = run_dir.run_id();
   // Stages: one optimisation, or one per epsilon of the Pareto sweep.
   std::vector<double> epsilons;
   if (spec.pareto.enabled) epsilons = spec.pareto.values;
@@ -836,7 +982,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       bs.push_back(b);
       front.push_back(best_under(bs));
     }
-    const fs::path tmp = fs::path(dir) / ".pareto.csv.tmp";
+    const fs::path tmp = TemporaryName((fs::path(dir) / "pareto.csv").string(), "tmp");
     {
       std::ofstream f(tmp);
       f << "epsilon,eval_id,objective," << spec.pareto.metric << ",dominated";
@@ -903,9 +1049,9 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   if (!base.fit.enabled) throw std::logic_error("RunFit: the study has no fit block");
   const FitSpec& spec = base.fit;
   CheckVariables(root, study_file, spec.variables, 2, "fit");
-  RefuseExistingRun(dir, opt.resume);
-  Store store((fs::path(dir) / "store.sqlite").string());
-  const std::string run_id = OpenRun(&store, dir, base.name, study_file);
+  RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
+  Store& store = run_dir.store();
+  const std::string run_id = run_dir.run_id();
   SweepSummary sum;
   // Each iteration evaluates the model at the point and 2 per variable
   // (central differences): the progress total is an estimate.

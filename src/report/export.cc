@@ -45,7 +45,7 @@ void ExportClosedLoop(const std::string& dir, const Study& study, double speed) 
   Eigen::MatrixXd Br, Cr, Dr, T;
   const Eigen::MatrixXd Ar = an.T > 0 ? an.A : solver.ReducedMatrix(speed, 0, &Br, &Cr, &Dr, &T);
 
-  WriteStaged(dir, [&](const std::string& stage_dir) {
+  WriteStaged(dir, "export", [&](const std::string& stage_dir) {
     const fs::path stage(stage_dir);
     fs::create_directories(stage / "analysis");
     WriteMatrixMarket((stage / "A.mtx").string(), ss.A);

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/files.h"
 #include "ambsynth/version.h"
 #include "report/report_script.h"
 #include "report/run_dir.h"
@@ -993,14 +994,7 @@ std::string BuildRunReportHtml(const std::string& dir) {
 void WriteRunReportFile(const std::string& run_dir, const std::string& out_path) {
   const std::string html = BuildRunReportHtml(run_dir);
   const fs::path out = out_path.empty() ? fs::path(run_dir) / "report.html" : fs::path(out_path);
-  const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".tmp");
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw InputError(SourceMark{out.string(), 0, 0}, "cannot write the report");
-    f << html;
-    if (!f) throw InputError(SourceMark{out.string(), 0, 0}, "cannot write the report");
-  }
-  fs::rename(tmp, out);
+  WriteFileAtomically(out.string(), html);  // unique temporary, removed on failure
 }
 
 bool WriteRunReport(const std::string& run_dir) noexcept {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -10,8 +11,12 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <thread>
 
+#include "ambsynth/core/errors.h"
+#include "ambsynth/core/files.h"
 #include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/report/actuator_report.h"
@@ -147,19 +152,114 @@ std::vector<std::string> AxisNames(const Study& study) {
 
 }  // namespace
 
-void WriteStaged(const std::string& dir,
+namespace {
+
+[[noreturn]] void RefuseOut(const std::string& dir, const std::string& why) {
+  throw InputError(SourceMark{"<command line>", 0, 0}, fmt::format("--out {}: {}", dir, why),
+                   "--out", dir);
+}
+
+// The marker of `dir` (kind and listed files); nullopt when absent or unreadable.
+struct Marker {
+  std::string kind;
+  std::set<std::string> files;
+};
+std::optional<Marker> ReadMarker(const fs::path& dir) {
+  std::ifstream in(dir / kRunMarker);
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    Marker m;
+    m.kind = j.at("kind").get<std::string>();
+    if (j.contains("files"))
+      for (const auto& f : j.at("files")) m.files.insert(f.get<std::string>());
+    return m;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// Regular files under `dir`, relative, sorted.
+std::vector<std::string> ListFiles(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (!e.is_directory()) out.push_back(fs::relative(e.path(), dir).generic_string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+void CheckReplaceable(const std::string& dir, const std::string& kind) {
+  const fs::path target(dir);
+  std::error_code ec;
+  if (ContainsCurrentDirectory(dir))
+    RefuseOut(dir,
+              "is the current directory or one of its parents; name a new directory for the "
+              "results");
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) return;
+  if (fs::is_symlink(st))
+    RefuseOut(dir, "is a symbolic link; give the directory itself or a new name");
+  if (!fs::is_directory(st))
+    RefuseOut(dir, "is a file (--out names a directory); nothing was written and the file was "
+                   "not touched");
+  if (fs::is_empty(target, ec)) return;
+  const auto marker = ReadMarker(target);
+  if (!marker)
+    RefuseOut(dir, fmt::format("exists and is not empty, and was not written by ambsynth (no {}); "
+                               "nothing of it is deleted: choose a new directory",
+                               kRunMarker));
+  if (marker->kind != kind)
+    RefuseOut(dir, fmt::format("holds an ambsynth {} result, not a {}; choose a new directory",
+                               marker->kind, kind));
+  // Only what the tool wrote there may go: a file the user added keeps the
+  // whole directory (the stale temporaries of dead ambsynth processes go).
+  RemoveStaleTemporaries(dir, "", "tmp");
+  std::vector<std::string> foreign;
+  for (const auto& f : ListFiles(target))
+    if (f != kRunMarker && !marker->files.count(f)) foreign.push_back(f);
+  if (!foreign.empty())
+    RefuseOut(dir, fmt::format("holds {} file(s) ambsynth did not write there ({}{}); they are not "
+                               "deleted: move them or choose a new directory",
+                               foreign.size(), foreign.front(), foreign.size() > 1 ? ", ..." : ""));
+}
+
+void WriteStaged(const std::string& dir, const std::string& kind,
                  const std::function<void(const std::string& stage)>& write) {
   const fs::path target = fs::path(dir);
+  CheckReplaceable(dir, kind);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  const fs::path stage = parent / fmt::format(".{}.partial-{}", target.filename().string(),
-                                              static_cast<long>(getpid()));
+  const std::string name = target.filename().string();
+  RemoveStaleTemporaries(parent.string(), name, "partial");
+  RemoveStaleTemporaries(parent.string(), name, "old");
+  const fs::path stage = TemporaryName(target.string(), "partial");
   fs::remove_all(stage);
   fs::create_directories(stage);
   try {
     write(stage.string());
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(stage, target);
+    nlohmann::json m;
+    m["kind"] = kind;
+    m["files"] = ListFiles(stage);
+    m["written_by"] = "ambsynth " + CurrentProvenance().version;
+    std::ofstream(stage / kRunMarker) << m.dump(1) << '\n';
+    CheckReplaceable(dir, kind);  // again: the user may have added a file meanwhile
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(target, ec)) && !fs::is_empty(target, ec)) {
+      // Ours (checked): moved aside, the new one renamed in, then deleted.
+      const fs::path old = TemporaryName(target.string(), "old");
+      fs::rename(target, old);
+      try {
+        fs::rename(stage, target);
+      } catch (...) {
+        fs::rename(old, target, ec);
+        throw;
+      }
+      fs::remove_all(old, ec);
+    } else {
+      fs::rename(stage, target);  // replaces an empty directory
+    }
   } catch (...) {
     std::error_code ec;
     fs::remove_all(stage, ec);
@@ -251,7 +351,7 @@ std::vector<VerdictLine> VerdictLines(const Study& study, const RunResults& res)
 
 void WriteRunDirectory(const std::string& dir, const Study& study, const RunResults& res,
                        const RunOutputInfo& info) {
-  WriteStaged(dir, [&](const std::string& stage_dir) {
+  WriteStaged(dir, "run", [&](const std::string& stage_dir) {
     const fs::path stage(stage_dir);
     const RotorModel& model = *res.model;
     if (!res.modal.empty()) {

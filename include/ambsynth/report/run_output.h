@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/core/files.h"
 #include "ambsynth/core/provenance.h"  // UtcNowIso
 #include "ambsynth/study/runner.h"
 
@@ -28,11 +29,28 @@ std::string MakeRunId(const std::string& config_hash);
 /// FNV-1a 64-bit hash of a text, as 16 hex digits.
 std::string HashText(const std::string& text);
 
-/// Runs `write` on a fresh staging directory next to `dir` and renames it to
-/// `dir` (replacing it) when `write` returns; on an exception the staging
-/// directory is removed and the exception propagates. Used by every writer of
-/// a complete result directory (runs, exports).
-void WriteStaged(const std::string& dir,
+/// Output directories (README "Output directories"). Every result directory
+/// the tool writes (a run, an export, a sweep, an optimisation, a fit) holds
+/// the marker file kRunMarker: JSON {"kind": "run"|"export"|"sweep", "files":
+/// [...]} listing, for runs and exports, every file the tool wrote there. The
+/// tool deletes nothing else: a run or an export replaces only a directory
+/// that is absent, empty, or marked as the same kind and holding nothing but
+/// its listed files; anything else at `--out` (a file, a foreign or non-empty
+/// directory, a directory with a file the user added) is refused with exit 2.
+/// (kRunMarker, NormaliseOutDir: core/files.h.)
+
+/// Throws InputError (exit 2, naming `dir` and what is in the way) unless a
+/// complete result of `kind` may be written to `dir` (rules above).
+void CheckReplaceable(const std::string& dir, const std::string& kind);
+
+/// Runs `write` on a fresh staging directory next to `dir` (".NAME.partial-PID";
+/// stale ones of dead processes are removed first), adds the marker and
+/// renames it to `dir` when `write` returns, replacing `dir` only when
+/// CheckReplaceable allows it (checked before `write` and again before the
+/// rename). On an exception the staging directory is removed and the
+/// exception propagates. Used by every writer of a complete result directory
+/// (runs: kind "run", exports: kind "export").
+void WriteStaged(const std::string& dir, const std::string& kind,
                  const std::function<void(const std::string& stage)>& write);
 
 /// The verdict of a run in a few lines for the console (and the report's key
