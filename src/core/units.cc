@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -162,6 +163,11 @@ std::string Trim(std::string_view s) {
   return std::string(s.substr(b, e - b));
 }
 
+constexpr int kMaxUnitExponent = 12;
+// Table units have base exponents of at most 3, so a checked term stays far
+// from int overflow and the running sum is checked after every term.
+constexpr int kMaxDimensionExponent = 36;
+
 // Parses a unit expression into factor and dimension.
 void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
   *factor = 1.0;
@@ -198,7 +204,18 @@ void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
       std::string ptxt = unit.substr(pstart, i - pstart);
       if (ptxt.empty() || ptxt == "-" || ptxt == "+")
         throw std::invalid_argument(fmt::format("malformed exponent in unit '{}'", unit));
-      power = std::stoi(ptxt);
+      // Digit by digit with an early stop: no exponent text can overflow.
+      const bool negative = ptxt[0] == '-';
+      int magnitude = 0;
+      for (size_t k = (ptxt[0] == '-' || ptxt[0] == '+') ? 1 : 0; k < ptxt.size(); ++k) {
+        magnitude = 10 * magnitude + (ptxt[k] - '0');
+        if (magnitude > kMaxUnitExponent) break;
+      }
+      if (magnitude > kMaxUnitExponent)
+        throw std::invalid_argument(
+            fmt::format("unit exponent '{}' in '{}' is out of range (at most {} in magnitude)",
+                        ptxt, unit, kMaxUnitExponent));
+      power = negative ? -magnitude : magnitude;
     }
     if (!expect_term) {
       // Juxtaposition ("N m") multiplies.
@@ -210,6 +227,11 @@ void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
     if (divide) power = -power;
     *factor *= std::pow(def.factor, power);
     *dimension = *dimension * def.dim.Pow(power);
+    for (int e : dimension->exp)
+      if (std::abs(e) > kMaxDimensionExponent)
+        throw std::invalid_argument(fmt::format(
+            "unit '{}' raises a base dimension beyond the power {} (not a physical quantity)", unit,
+            kMaxDimensionExponent));
     expect_term = false;
     divide = false;
   }
@@ -219,35 +241,125 @@ void ParseUnit(const std::string& unit, double* factor, Dimension* dimension) {
 
 }  // namespace
 
-Quantity ParseQuantity(std::string_view text) {
-  std::string s = Trim(text);
+namespace {
+
+struct Range {
+  double lo, hi;
+  const char* lo_text;
+  const char* hi_text;
+};
+
+// The plausible magnitudes per dimension (documented in units.h).
+Range PlausibleRange(const Dimension& d) {
+  if (d == dim::Length()) return {1e-12, 1e4, "1e-12", "1e4"};
+  if (d == dim::Mass()) return {1e-12, 1e7, "1e-12", "1e7"};
+  if (d == dim::Time()) return {1e-15, 1e9, "1e-15", "1e9"};
+  if (d == dim::Frequency()) return {1e-9, 1e12, "1e-9", "1e12"};
+  return {1e-15, 1e15, "1e-15", "1e15"};
+}
+
+// The SI unit written in messages ("" for a dimensionless number).
+std::string SiUnit(const Dimension& d) {
+  if (d == dim::None()) return "";
+  if (d == dim::Frequency()) return "rad/s";
+  if (d == dim::Stiffness()) return "N/m";
+  if (d == dim::Damping()) return "N s/m";
+  if (d == dim::Pressure()) return "Pa";
+  if (d == dim::Force()) return "N";
+  if (d == dim::Voltage()) return "V";
+  if (d == dim::Resistance()) return "ohm";
+  if (d == dim::Inductance()) return "H";
+  if (d == dim::FluxDensity()) return "T";
+  return d.ToString();
+}
+
+// "1e+311" -> "1e311": numbers as a user would type them. A value beyond
+// double precision (the product overflowed or underflowed) is written from
+// the logarithms of its factors.
+std::string ShortNumber(double number, double factor) {
+  const double v = number * factor;
+  std::string t;
+  if (std::isnormal(v)) {
+    t = fmt::format("{:.6g}", v);
+  } else {
+    const double lg = std::log10(std::abs(number)) + std::log10(factor);
+    const double e = std::floor(lg);
+    t = fmt::format("{}{:.6g}e{}", number < 0 ? "-" : "", std::pow(10.0, lg - e), e);
+  }
+  const size_t e = t.find("e+");
+  if (e != std::string::npos) t.erase(e + 1, 1);
+  return t;
+}
+
+// `number` as typed, `factor` its unit's (1 when `bare`), `d` the dimension.
+void CheckPlausible(const std::string& text, bool bare, double number, double factor,
+                    const Dimension& d) {
+  if (number == 0.0) return;
+  if (!std::isnormal(factor))
+    throw std::invalid_argument(
+        fmt::format("the unit of '{}' has a conversion factor beyond double precision", text));
+  const Range r = PlausibleRange(d);
+  const double v = number * factor;
+  const double m = std::abs(v);
+  if (std::isnormal(v) && m >= r.lo && m <= r.hi) return;
+  const std::string unit = SiUnit(d);
+  const std::string with_unit = unit.empty() ? "" : " " + unit;
+  std::string name = DimensionName(d);
+  if (const size_t p = name.find(" ("); p != std::string::npos) name.erase(p);
+  // "1e308 km = 1e311 m"; no "=" part when the text is in SI already.
+  const std::string what =
+      factor == 1.0 ? (bare ? text + with_unit : text)
+                    : fmt::format("{} = {}{}", text, ShortNumber(number, factor), with_unit);
+  throw std::invalid_argument(fmt::format("{} is outside the plausible range of {} ({} to {}{})",
+                                          what, name, r.lo_text, r.hi_text, with_unit));
+}
+
+// NUMBER [UNIT] without the plausibility check.
+struct Raw {
+  double number = 0.0;
+  double factor = 1.0;
+  bool bare = true;
+  Dimension dimension;
+};
+
+Raw ParseRaw(const std::string& s) {
   if (s.empty()) throw std::invalid_argument("empty value where a number was expected");
   const char* begin = s.c_str();
   char* end = nullptr;
-  double number = std::strtod(begin, &end);
+  errno = 0;
+  Raw r;
+  r.number = std::strtod(begin, &end);
   if (end == begin) throw std::invalid_argument(fmt::format("malformed number '{}'", s));
-  if (!std::isfinite(number)) throw std::invalid_argument(fmt::format("non-finite number '{}'", s));
-  std::string unit = Trim(std::string_view(end));
-  Quantity q;
-  double factor = 1.0;
-  if (!unit.empty()) ParseUnit(unit, &factor, &q.dimension);
-  q.value = number * factor;
-  return q;
+  if (!std::isfinite(r.number))
+    throw std::invalid_argument(fmt::format("non-finite number '{}'", s));
+  // A denormal result also sets ERANGE; it is left to the range check, which
+  // names the bounds. Only a total underflow loses the value silently.
+  if (errno == ERANGE && r.number == 0.0)
+    throw std::invalid_argument(fmt::format("number '{}' underflows to zero", s));
+  const std::string unit = Trim(std::string_view(end));
+  r.bare = unit.empty();
+  if (!unit.empty()) ParseUnit(unit, &r.factor, &r.dimension);
+  return r;
+}
+
+}  // namespace
+
+Quantity ParseQuantity(std::string_view text) {
+  const std::string s = Trim(text);
+  const Raw r = ParseRaw(s);
+  CheckPlausible(s, r.bare, r.number, r.factor, r.dimension);
+  return Quantity{r.number * r.factor, r.dimension};
 }
 
 double ParseQuantityAs(std::string_view text, const Dimension& expected) {
-  std::string s = Trim(text);
-  const char* begin = s.c_str();
-  char* end = nullptr;
-  std::strtod(begin, &end);
-  bool bare = (end != begin) && Trim(std::string_view(end)).empty();
-  Quantity q = ParseQuantity(s);
-  if (bare) return q.value;
-  if (q.dimension != expected) {
+  const std::string s = Trim(text);
+  const Raw r = ParseRaw(s);
+  if (!r.bare && r.dimension != expected) {
     throw std::invalid_argument(fmt::format("expected {}, got a value in [{}]",
-                                            DimensionName(expected), q.dimension.ToString()));
+                                            DimensionName(expected), r.dimension.ToString()));
   }
-  return q.value;
+  CheckPlausible(s, r.bare, r.number, r.factor, expected);
+  return r.number * r.factor;
 }
 
 std::string DimensionName(const Dimension& d) {

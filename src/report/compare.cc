@@ -72,7 +72,14 @@ Candidate Load(const std::string& spec) {
     std::error_code ec;
     if (!fs::is_directory(spec, ec)) {
       dir = spec.substr(0, colon);
-      c.eval_id = std::stoi(spec.substr(colon + 1));
+      const std::string id = spec.substr(colon + 1);
+      // Digits only (checked above); more than 9 cannot be an evaluation id.
+      if (id.size() > 9)
+        throw InputError(SourceMark{"<command line>", 0, 0},
+                         fmt::format("evaluation id {} is out of range (evaluations.csv eval_id)",
+                                     id),
+                         "RUN:EVAL_ID", spec);
+      c.eval_id = std::stoi(id);
     }
   }
   c.run_dir = dir;

@@ -20,7 +20,7 @@ Dimension Temperature() {
 }
 
 // A temperature: "75 degC" or a quantity in K ("348.15 K", or a bare number in K).
-double TemperatureValue(const ConfigNode& n, const std::string& key) {
+double TemperatureValueUnchecked(const ConfigNode& n, const std::string& key) {
   if (!n.IsScalar()) throw InputError(n.mark(), "expected a temperature", key, n.Describe());
   const std::string& s = n.scalar();
   const std::string suffix = "degC";
@@ -38,6 +38,15 @@ double TemperatureValue(const ConfigNode& n, const std::string& key) {
     }
   }
   return ScalarQuantity(n, key, Temperature());
+}
+
+double TemperatureValue(const ConfigNode& n, const std::string& key) {
+  const double t = TemperatureValueUnchecked(n, key);
+  // Absolute zero to well above any winding insulation class.
+  if (!(t > 0.0 && t < 2000.0))
+    throw InputError(n.mark(),
+                     "temperature outside 0 to 2000 K (-273.15 to 1726.85 degC)", key, n.scalar());
+  return t;
 }
 
 // Maps a magnetics-layer check ("field: why") to an InputError at that key in

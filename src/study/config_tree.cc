@@ -1,6 +1,7 @@
 #include "ambsynth/study/config_tree.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -127,9 +128,47 @@ SourceMark MarkOf(const YAML::Mark& m, const std::string& file) {
   return SourceMark{file, m.line + 1, m.column + 1};
 }
 
+// A 0-based position in a text, as yaml-cpp marks count (bytes, lines).
+struct TextPos {
+  int line = -1;
+  int col = -1;
+  bool valid() const { return line >= 0; }
+};
+
 struct LoadContext {
   std::vector<std::string> stack;  // canonical paths being loaded (cycle check)
+  int depth = 0;                   // nesting of the node being converted
+  long nodes = 0;                  // after alias expansion, over the whole load
+  size_t text_bytes = 0;           // keys and scalars, likewise
+  TextPos open_quote;              // of the file being converted (see ParseText)
+  std::string open_quote_line;     // its line's text
 };
+
+class DepthGuard {
+ public:
+  DepthGuard(LoadContext* ctx, const SourceMark& mark) : ctx_(ctx) {
+    if (++ctx_->depth > kMaxConfigDepth)
+      throw InputError(
+          mark, fmt::format("nesting deeper than {} levels: a recursive alias?", kMaxConfigDepth));
+  }
+  ~DepthGuard() { --ctx_->depth; }
+  DepthGuard(const DepthGuard&) = delete;
+  DepthGuard& operator=(const DepthGuard&) = delete;
+
+ private:
+  LoadContext* ctx_;
+};
+
+void CountNode(LoadContext* ctx, const SourceMark& mark, size_t text_bytes) {
+  if (++ctx->nodes > kMaxConfigNodes)
+    throw InputError(mark, fmt::format("more than {} nodes after expanding aliases: an alias bomb?",
+                                       kMaxConfigNodes));
+  ctx->text_bytes += text_bytes;
+  if (ctx->text_bytes > kMaxConfigTextBytes)
+    throw InputError(mark, fmt::format("more than {} MiB of text after expanding aliases: an "
+                                       "alias bomb?",
+                                       kMaxConfigTextBytes >> 20));
+}
 
 ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::string& base_dir,
                    LoadContext* ctx);
@@ -152,11 +191,23 @@ void MergeInto(ConfigNode* base, const ConfigNode& over) {
 ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::string& base_dir,
                    LoadContext* ctx) {
   SourceMark mark = MarkOf(node.Mark(), file);
+  // yaml-cpp shares an aliased node (even with itself); this copy is the only
+  // expansion, so the bounds live here.
+  const DepthGuard depth(ctx, mark);
+  CountNode(ctx, mark, node.IsScalar() ? node.Scalar().size() : 0);
   switch (node.Type()) {
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
       return ConfigNode::Null(mark);
     case YAML::NodeType::Scalar:
+      // yaml-cpp tags a quoted scalar "!"; the one the text leaves open ran to
+      // the end of the file.
+      if (ctx->open_quote.valid() && node.Tag() == "!" &&
+          node.Mark().line == ctx->open_quote.line && node.Mark().column == ctx->open_quote.col)
+        throw InputError(mark,
+                         "YAML syntax error: unclosed quote opened here (the value runs to the "
+                         "end of the file)",
+                         "", ctx->open_quote_line);
       return ConfigNode::Scalar(node.Scalar(), mark);
     case YAML::NodeType::Sequence: {
       ConfigNode seq = ConfigNode::Seq(mark);
@@ -164,6 +215,7 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
         // A null item ("-" alone, "~") keeps its position, so that the error
         // about it still names file:line:col.
         if (item.IsNull()) {
+          CountNode(ctx, MarkOf(item.Mark(), file), 0);
           seq.Append(ConfigNode::Scalar("", MarkOf(item.Mark(), file)));
         } else {
           seq.Append(Convert(item, file, base_dir, ctx));
@@ -182,6 +234,7 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
         }
         std::string key = kv.first.Scalar();
         SourceMark key_mark = MarkOf(kv.first.Mark(), file);
+        CountNode(ctx, key_mark, key.size());
         if (!seen.insert(key).second) {
           throw InputError(key_mark, "duplicate key", key,
                            kv.second.IsScalar() ? kv.second.Scalar() : std::string());
@@ -222,30 +275,201 @@ ConfigNode Convert(const YAML::Node& node, const std::string& file, const std::s
   return ConfigNode();
 }
 
-ConfigNode ParseText(const std::string& text, const std::string& file, const std::string& base_dir,
-                     LoadContext* ctx) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    // The offending value is the source line the parser stopped at.
-    std::string line_text;
-    if (e.mark.line >= 0) {
-      std::istringstream lines(text);
-      for (int i = 0; i <= e.mark.line; ++i) {
-        if (!std::getline(lines, line_text)) {
-          line_text.clear();
-          break;
+// Line `line` (0-based) of the text without its indentation and trailing
+// blanks; "" when there is no such line.
+std::string LineText(const std::string& text, int line) {
+  if (line < 0) return std::string();
+  size_t begin = 0;
+  for (int i = 0; i < line; ++i) {
+    begin = text.find('\n', begin);
+    if (begin == std::string::npos) return std::string();
+    ++begin;
+  }
+  const size_t end = std::min(text.find('\n', begin), text.size());
+  const std::string l = text.substr(begin, end - begin);
+  const auto b = l.find_first_not_of(" \t\r");
+  const auto t = l.find_last_not_of(" \t\r");
+  return b == std::string::npos ? std::string() : l.substr(b, t - b + 1);
+}
+
+// Size, NUL bytes and UTF-8, before yaml-cpp (which passes invalid bytes on
+// to the JSON writers, and stops at a NUL).
+void CheckText(const std::string& text, const std::string& file) {
+  if (text.size() > kMaxConfigFileBytes)
+    throw InputError(SourceMark{file, 0, 0},
+                     fmt::format("file of {} bytes: a study or component file holds at most {} MiB",
+                                 text.size(), kMaxConfigFileBytes >> 20));
+  const size_t bad = FindBadTextByte(text);
+  if (bad == std::string_view::npos) return;
+  const size_t line_start = bad == 0 ? 0 : text.rfind('\n', bad - 1);
+  const size_t col0 = line_start == std::string::npos ? bad : bad - line_start - 1;
+  const int line =
+      static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n'));
+  const SourceMark mark{file, line + 1, static_cast<int>(col0) + 1};
+  if (text[bad] == '\0')
+    throw InputError(mark, "NUL byte in the text (a binary file?)", "", LineText(text, line));
+  throw InputError(
+      mark,
+      fmt::format("invalid UTF-8 (byte 0x{:02X}): the file must be UTF-8 text (a Latin-1 file? "
+                  "convert it with iconv -f latin1 -t utf-8)",
+                  static_cast<unsigned char>(text[bad])),
+      "", LineText(text, line));
+}
+
+// Where the text leaves a quoted scalar open, or an invalid TextPos. A scan,
+// not a parser: comments and block scalars are skipped, and a quote opens a
+// scalar only at the start of a line or after a blank, '[', '{' or ','; the
+// callers confirm what it finds with yaml-cpp's own marks or errors.
+TextPos UnclosedQuote(const std::string& text) {
+  TextPos open;
+  char quote = 0;
+  int block_indent = -1;  // inside a block scalar: more indented lines belong to it
+  int line = 0, col = 0;
+  const auto skip_line = [&](size_t* i) {
+    while (*i < text.size() && text[*i] != '\n') ++*i;
+  };
+  for (size_t i = 0; i < text.size();) {
+    if (col == 0 && quote == 0 && block_indent >= 0) {
+      size_t j = i;
+      while (j < text.size() && text[j] == ' ') ++j;
+      const bool blank = j == text.size() || text[j] == '\n' || text[j] == '\r';
+      if (blank || static_cast<int>(j - i) > block_indent) {
+        // The line and its newline: the next line starts at col 0 again
+        // (leaving i at the newline would re-enter this branch forever).
+        skip_line(&i);
+        if (i < text.size()) {
+          ++i;
+          ++line;
+        }
+        continue;
+      }
+      block_indent = -1;
+    }
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      col = 0;
+      ++i;
+      continue;
+    }
+    size_t step = 1;
+    if (quote == '"') {
+      if (c == '\\' && i + 1 < text.size() && text[i + 1] != '\n') step = 2;
+      if (c == '"') quote = 0;
+    } else if (quote == '\'') {
+      if (c == '\'') {
+        if (i + 1 < text.size() && text[i + 1] == '\'') {
+          step = 2;
+        } else {
+          quote = 0;
         }
       }
-      const auto b = line_text.find_first_not_of(" \t\r");
-      const auto t = line_text.find_last_not_of(" \t\r");
-      line_text = b == std::string::npos ? std::string() : line_text.substr(b, t - b + 1);
+    } else {
+      const char prev = col == 0 ? ' ' : text[i - 1];
+      const bool token_start =
+          prev == ' ' || prev == '\t' || prev == '[' || prev == '{' || prev == ',';
+      if (c == '#' && (prev == ' ' || prev == '\t')) {
+        skip_line(&i);
+        continue;
+      }
+      if ((c == '"' || c == '\'') && token_start) {
+        quote = c;
+        open = TextPos{line, col};
+      } else if ((c == '|' || c == '>') && token_start) {
+        // A block scalar header: the indicator, then chomping/indentation
+        // digits, then blanks or a comment to the end of the line.
+        size_t j = i + 1;
+        while (j < text.size() && (text[j] == '-' || text[j] == '+' ||
+                                   std::isdigit(static_cast<unsigned char>(text[j]))))
+          ++j;
+        while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
+        if (j == text.size() || text[j] == '\n' || text[j] == '#') {
+          const size_t line_start = i - static_cast<size_t>(col);
+          size_t k = line_start;
+          while (k < text.size() && text[k] == ' ') ++k;
+          block_indent = static_cast<int>(k - line_start);
+          skip_line(&i);
+          continue;
+        }
+      }
     }
-    throw InputError(MarkOf(e.mark, file), fmt::format("YAML syntax error: {}", e.msg), "",
-                     line_text);
+    i += step;
+    col += static_cast<int>(step);
   }
-  return Convert(root, file, base_dir, ctx);
+  return quote ? open : TextPos{};
+}
+
+// The line of the last non-blank character (0-based).
+int LastContentLine(const std::string& text) {
+  const size_t last = text.find_last_not_of(" \t\r\n");
+  if (last == std::string::npos) return 0;
+  return static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(last), '\n'));
+}
+
+// Counts documents without building nodes; remembers where the second starts.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ == 2) second_ = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents() const { return documents_; }
+  const YAML::Mark& second() const { return second_; }
+
+ private:
+  int documents_ = 0;
+  YAML::Mark second_;
+};
+
+ConfigNode ParseText(const std::string& text, const std::string& file, const std::string& base_dir,
+                     LoadContext* ctx) {
+  CheckText(text, file);
+  const TextPos open_quote = UnclosedQuote(text);
+  YAML::Node root;
+  try {
+    // One document per file: a second one would be silently ignored.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    while (counter.documents() < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents() > 1)
+      throw InputError(MarkOf(counter.second(), file),
+                       "a second YAML document: a study or component file holds one document "
+                       "(remove the '---' and what follows, or merge it into the first)",
+                       "", LineText(text, counter.second().line));
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    // An unclosed quote makes yaml-cpp fail at the end of the file: point at
+    // where it opens instead.
+    if (open_quote.valid() && (e.mark.line < 0 || e.mark.line >= LastContentLine(text)))
+      throw InputError(SourceMark{file, open_quote.line + 1, open_quote.col + 1},
+                       fmt::format("YAML syntax error: unclosed quote opened here ({})", e.msg), "",
+                       LineText(text, open_quote.line));
+    // The offending value is the source line the parser stopped at.
+    throw InputError(MarkOf(e.mark, file), fmt::format("YAML syntax error: {}", e.msg), "",
+                     LineText(text, e.mark.line));
+  }
+  // Saved for the including file, if any.
+  const TextPos saved = ctx->open_quote;
+  std::string saved_line = std::move(ctx->open_quote_line);
+  ctx->open_quote = open_quote;
+  ctx->open_quote_line = LineText(text, open_quote.line);
+  ConfigNode node = Convert(root, file, base_dir, ctx);
+  ctx->open_quote = saved;
+  ctx->open_quote_line = std::move(saved_line);
+  return node;
 }
 
 ConfigNode LoadFileImpl(const std::string& path, const SourceMark& from, LoadContext* ctx) {
@@ -257,6 +481,11 @@ ConfigNode LoadFileImpl(const std::string& path, const SourceMark& from, LoadCon
   if (std::find(ctx->stack.begin(), ctx->stack.end(), canonical) != ctx->stack.end()) {
     throw InputError(from, "include cycle", "include", path);
   }
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxConfigFileBytes)  // before reading it into memory
+    throw InputError(SourceMark{path, 0, 0},
+                     fmt::format("file of {} bytes: a study or component file holds at most {} MiB",
+                                 size, kMaxConfigFileBytes >> 20));
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -287,31 +516,17 @@ std::vector<std::string> SplitPath(const std::string& path) {
   return parts;
 }
 
-}  // namespace
-
-ConfigNode LoadConfigFile(const std::string& path) {
-  LoadContext ctx;
-  return LoadFileImpl(path, SourceMark{path, 0, 0}, &ctx);
-}
-
-ConfigNode LoadConfigString(const std::string& text, const std::string& name,
-                            const std::string& base_dir) {
-  LoadContext ctx;
-  return ParseText(text, name, base_dir, &ctx);
-}
-
-void ApplyOverride(ConfigNode* root, const std::string& assignment) {
-  auto eq = assignment.find('=');
-  SourceMark cl{"<command line>", 0, 0};
-  if (eq == std::string::npos || eq == 0) {
-    throw InputError(cl, "--set expects PATH=VALUE", "--set", assignment);
-  }
-  ApplyOverride(root, assignment.substr(0, eq), assignment.substr(eq + 1));
-}
-
-void ApplyOverride(ConfigNode* root, const std::string& path, const std::string& value) {
+void ApplyOverrideImpl(ConfigNode* root, const std::string& path, const std::string& value,
+                       long* budget) {
   SourceMark cl{"<command line>", 0, 0};
   std::vector<std::string> parts = SplitPath(path);
+  // A wildcard repeats the rest of the path in every element, and missing keys
+  // are created: bound what one override can write.
+  const auto spend = [&] {
+    if (--*budget < 0)
+      throw InputError(cl, fmt::format("override writes more than {} nodes", kMaxConfigNodes),
+                       "--set", path);
+  };
   ConfigNode* node = root;
   std::string walked;
   for (size_t i = 0; i < parts.size(); ++i) {
@@ -339,9 +554,10 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
           if (child->IsMap() || child->IsSeq())
             throw InputError(cl, "override path names a mapping or list, not a scalar", "--set",
                              path);
+          spend();
           *child = ConfigNode::Scalar(value, cl);
         } else {
-          ApplyOverride(child, rest, value);
+          ApplyOverrideImpl(child, rest, value, budget);
         }
       }
       return;
@@ -351,6 +567,7 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
       if (!child) {
         // Missing keys (and missing intermediate mappings) are created; the
         // strict schema then rejects a misspelt one with a "did you mean".
+        spend();
         if (last) {
           node->Set(part, ConfigNode::Scalar(value, cl), cl);
           return;
@@ -389,6 +606,42 @@ void ApplyOverride(ConfigNode* root, const std::string& path, const std::string&
     throw InputError(cl, "override path names a mapping or list, not a scalar", "--set", path);
   }
   *node = ConfigNode::Scalar(value, cl);
+}
+
+}  // namespace
+
+ConfigNode LoadConfigFile(const std::string& path) {
+  LoadContext ctx;
+  return LoadFileImpl(path, SourceMark{path, 0, 0}, &ctx);
+}
+
+ConfigNode LoadConfigString(const std::string& text, const std::string& name,
+                            const std::string& base_dir) {
+  LoadContext ctx;
+  return ParseText(text, name, base_dir, &ctx);
+}
+
+void ApplyOverride(ConfigNode* root, const std::string& assignment) {
+  auto eq = assignment.find('=');
+  SourceMark cl{"<command line>", 0, 0};
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(cl, "--set expects PATH=VALUE", "--set", assignment);
+  }
+  ApplyOverride(root, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+void ApplyOverride(ConfigNode* root, const std::string& path, const std::string& value) {
+  const SourceMark cl{"<command line>", 0, 0};
+  if (FindBadTextByte(path) != std::string_view::npos)
+    throw InputError(cl, "override path is not UTF-8 text (or holds a NUL byte)", "--set", path);
+  if (FindBadTextByte(value) != std::string_view::npos)
+    throw InputError(cl, "override value is not UTF-8 text (or holds a NUL byte)", "--set",
+                     path + "=" + value);
+  if (std::count(path.begin(), path.end(), '.') >= kMaxConfigDepth)
+    throw InputError(cl, fmt::format("override path of more than {} segments", kMaxConfigDepth),
+                     "--set", path);
+  long budget = kMaxConfigNodes;
+  ApplyOverrideImpl(root, path, value, &budget);
 }
 
 int EditDistance(const std::string& a, const std::string& b) {

@@ -90,6 +90,18 @@ ControllerSpec ParseChain(MapReader& r) {
       ns.on_to = nr.Quantity("on_to", dim::Frequency(), 0.0);
       if (nr.Has("on_to") && !(ns.on_to > ns.on_from)) nr.Fail("on_to", "must be above on_from");
       nr.Finish();
+      // A notch is addressed by its name (--set and sweep paths such as
+      // controllers.NAME.notches.1X.q, the report's filter table): two of one
+      // name would make that address ambiguous.
+      for (const auto& other : c.notches)
+        if (other.name == ns.name)
+          throw InputError(
+              nr.Has("name") ? item.Find("name")->mark() : item.mark(),
+              nr.Has("name")
+                  ? "notch: a second notch of this name in one controller (names must be unique)"
+                  : "notch: a second notch with the default name of an earlier one (give each a "
+                    "distinct 'name')",
+              "name", ns.name);
       c.notches.push_back(ns);
     }
   }

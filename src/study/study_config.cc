@@ -88,6 +88,7 @@ class ModelParser {
         throw InputError(km ? *km : n->mark(), "model: the constraints leave no free DOF",
                          "constraints");
       }
+      CheckBearingsOnFreeNodes();
     }
     r.Finish();
     return spec_;
@@ -423,6 +424,39 @@ class ModelParser {
       spec_.springs.push_back(sp);
     }
     bearings_.push_back(std::move(bs));
+    const ConfigNode* rn = b.Find("rotor_node");
+    bearing_marks_.push_back(rn ? rn->mark() : b.mark());
+  }
+
+  // A bearing (or its sensor) on a node whose x and y are both constrained
+  // acts on, or measures, nothing: its loop would be silently open. One
+  // constrained direction is left alone (a planar model may fix y).
+  void CheckBearingsOnFreeNodes() const {
+    const auto fixed_xy = [&](int node) {
+      bool x = false, y = false;
+      for (const auto& c : spec_.constraints)
+        if (c.node == node) {
+          x = x || c.fixed[0];
+          y = y || c.fixed[1];
+        }
+      return x && y;
+    };
+    for (size_t i = 0; i < bearings_.size(); ++i) {
+      const BearingSpec& b = bearings_[i];
+      if (fixed_xy(b.rotor_node))
+        throw InputError(bearing_marks_[i],
+                         fmt::format("bearing '{}': its rotor node {} has x and y constrained "
+                                     "(model.constraints), so the actuator would act on nothing",
+                                     b.name, b.rotor_node + 1),
+                         "rotor_node", std::to_string(b.rotor_node + 1));
+      for (const SensorSpec* sn : {&b.sensor_x, &b.sensor_y})
+        if (sn->node >= 0 && fixed_xy(sn->node))
+          throw InputError(bearing_marks_[i],
+                           fmt::format("bearing '{}': its sensor node {} has x and y constrained "
+                                       "(model.constraints), so the sensor would measure nothing",
+                                       b.name, sn->node + 1),
+                           "node", std::to_string(sn->node + 1));
+    }
   }
 
   void ParseConstraint(const ConfigNode& c) {
@@ -452,6 +486,7 @@ class ModelParser {
 
   RotorModelSpec spec_;
   int total_nodes_ = 0;
+  std::vector<SourceMark> bearing_marks_;  // of each bearing's rotor_node
 
  public:
   std::vector<BearingSpec> bearings_;

@@ -98,6 +98,9 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   if (s.variables.empty()) r.Fail("variables", "list at least one variable");
   if ((s.method == "lhs" || s.method == "sobol") && s.samples < 1)
     r.Fail("samples", s.method + " needs samples >= 1");
+  if ((s.method == "lhs" || s.method == "sobol") && s.samples > kMaxSweepEvaluations)
+    r.Fail("samples", fmt::format("asks for {} evaluations; a sweep takes at most {}", s.samples,
+                                  kMaxSweepEvaluations));
   if (s.method == "sobol" && s.variables.size() > 21)
     r.Fail("variables", "sobol designs take at most 21 variables");
   if (s.method == "sobol" && s.seed < 0) r.Fail("seed", "must not be negative");
@@ -117,6 +120,22 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   } else {
     r.Node("list");  // known key; unused for grid/lhs
   }
+  if (s.method == "grid") {
+    // The product in floating point: 4 variables of 1e5 points overflow a long.
+    double count = 1.0;
+    for (const auto& var : s.variables) count *= static_cast<double>(var.values.size());
+    if (count > static_cast<double>(kMaxSweepEvaluations)) {
+      std::string sizes;
+      for (const auto& var : s.variables)
+        sizes += fmt::format("{}{}", sizes.empty() ? "" : " x ", var.values.size());
+      r.Fail("variables", fmt::format("a grid of {} = {:.4g} evaluations; a sweep takes at most "
+                                      "{} (fewer points, or method lhs or sobol)",
+                                      sizes, count, kMaxSweepEvaluations));
+    }
+  }
+  if (s.method == "list" && static_cast<long>(s.list.size()) > kMaxSweepEvaluations)
+    r.Fail("list", fmt::format("{} candidates; a sweep takes at most {}", s.list.size(),
+                               kMaxSweepEvaluations));
   r.Finish();
   return s;
 }

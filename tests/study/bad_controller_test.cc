@@ -71,6 +71,15 @@ std::vector<Case> Cases() {
        "clearance", "0 mm"},
       {"ClearanceNegative", 29, "clearance: 0.25 mm", "clearance: -1 mm", "must be positive",
        "clearance", "-1 mm"},
+      // A notch is addressed by its name (sweep and --set paths).
+      {"DuplicateNotchName", 26, "name: f8000", "name: 1X", "a second notch of this name", "name",
+       "1X"},
+      {"DuplicateDefaultNotchName", 26, "{name: f8000, centre: 8000 rad/s, q: 10}",
+       "{harmonic: 1, q: 5}", "default name of an earlier one", "name", "1X"},
+      // A bearing whose rotor node has x and y pinned would act on nothing.
+      {"BearingOnPinnedNode", 13, "sensor_x: {node: 5}",
+       "sensor_x: {node: 5}\n  constraints: [{node: 5, type: pinned}]", "has x and y constrained",
+       "rotor_node", "5", 11},
       {"RunoutOnMissingBearing", 34, "bearings: [left]", "bearings: [lft]", "did you mean 'left'",
        "bearings", "lft"},
       // Digital chains (control/digital.h), added after line 20 so the error is on line 21. The

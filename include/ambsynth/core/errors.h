@@ -3,6 +3,11 @@
 // Bad user input is reported with InputError: it carries the source location
 // (file, line, column, 1-based), the offending key and value, and renders as
 //   file:line:col: error: <message> (key 'k', value 'v')
+// The rendered text (what()) is safe to print whatever the input was: control
+// characters and bytes that are not UTF-8 are escaped (\n, \t, \xNN), the
+// key and the value are each cut to their first 200 bytes followed by
+// "... (truncated, N bytes)", and a message longer than 1000 bytes keeps its
+// first and last 400 bytes. message(), key() and value() stay unchanged.
 // The CLI maps InputError to exit code 2. A broken internal assumption is an
 // AMB_CHECK failure (InternalError, exit code 3). Numerical non-convergence is
 // never an exception: it is a status in the analysis Result.
@@ -10,6 +15,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace ambsynth {
 
@@ -41,6 +47,12 @@ class InputError : public std::runtime_error {
   std::string key_;
   std::string value_;
 };
+
+/// The offset of the first byte of `text` that is a NUL or not part of
+/// well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing above
+/// U+10FFFF), or std::string_view::npos for clean text. The config loader
+/// rejects such input before it reaches yaml-cpp or a JSON writer.
+size_t FindBadTextByte(std::string_view text);
 
 /// A broken internal invariant (a bug in ambsynth, not in the input).
 class InternalError : public std::logic_error {

@@ -13,6 +13,22 @@
 // NAME is a unit from the table in units.cc, optionally with an SI prefix
 // (G, M, k, m, u/µ, n) for the SI units that take one. An unknown unit, a
 // dimension other than the expected one, or a malformed number is an error.
+//
+// Limits (each an error naming the text): |INT| <= 12, and no base dimension
+// of the whole unit beyond an exponent of 36 in magnitude; a number that
+// overflows or underflows to zero in double precision; and a value that,
+// after conversion to SI, is not finite or, unless exactly zero, has a
+// magnitude outside the plausible range of its dimension:
+//   length                  1e-12 to 1e4 m
+//   mass                    1e-12 to 1e7 kg
+//   time                    1e-15 to 1e9 s
+//   frequency or speed      1e-9 to 1e12 rad/s
+//   every other dimension,
+//   dimensionless included  1e-15 to 1e15 (SI)
+// e.g. "1e308 km = 1e311 m is outside the plausible range of a length (1e-12
+// to 1e4 m)". The ranges only catch typing slips and hostile input (an
+// infinity or a denormal that would poison an analysis); physical checks
+// (a positive gap, a Poisson's ratio below 0.5) are the schema's.
 #pragma once
 
 #include <array>
@@ -66,12 +82,14 @@ struct Quantity {
 };
 
 /// Parses "NUMBER [UNIT]". Throws std::invalid_argument with a readable
-/// message ("unknown unit 'mmm'", "malformed number") on failure.
+/// message ("unknown unit 'mmm'", "malformed number", a value outside the
+/// plausible range of its dimension) on failure.
 Quantity ParseQuantity(std::string_view text);
 
 /// Parses and checks the dimension; a bare number is taken as SI in the
-/// expected dimension. Throws std::invalid_argument on a unit of the wrong
-/// dimension ("expected a stiffness [kg s^-2], got [kg]").
+/// expected dimension (and checked against that dimension's plausible range).
+/// Throws std::invalid_argument on a unit of the wrong dimension ("expected a
+/// stiffness [kg s^-2], got [kg]") and as ParseQuantity does.
 double ParseQuantityAs(std::string_view text, const Dimension& expected);
 
 /// Human name of a dimension for messages ("stiffness (N/m)").

@@ -18,10 +18,30 @@
 //    "did you mean" hint. A missing list element is never created. The sweep
 //    engine uses the same call.
 //
+// Hostile input. A load (LoadConfigFile or LoadConfigString, every included
+// file counted) is bounded in time and memory by the limits below; breaking
+// one is an InputError at the offending node or byte, never a crash:
+//  * a file of more than kMaxConfigFileBytes;
+//  * a NUL byte or a byte that is not well-formed UTF-8 (at its line:col;
+//    columns count bytes, as yaml-cpp's do);
+//  * a second YAML document ("---" after the first): one document per file;
+//  * nesting deeper than kMaxConfigDepth levels (a recursive alias such as
+//    `a: &a [*a]` would otherwise recurse forever);
+//  * more than kMaxConfigNodes nodes, or kMaxConfigTextBytes of keys and
+//    scalars, after expanding aliases (yaml-cpp shares an aliased node, the
+//    conversion to ConfigNode copies it: a "billion laughs" stops here);
+//  * a quoted scalar left open: yaml-cpp either reports an error at the end
+//    of the file or takes the rest of the file as the value; both are
+//    reported where the quote opens ("unclosed quote opened here").
+// An override path has at most kMaxConfigDepth segments and one override
+// (wildcards included) writes at most kMaxConfigNodes nodes; its value must
+// be UTF-8 without NUL bytes.
+//
 // The typed schema lives in study/study_config.h; model headers never see
 // this tree or yaml-cpp.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
@@ -30,6 +50,12 @@
 #include "ambsynth/core/errors.h"
 
 namespace ambsynth {
+
+/// Limits of one load, documented above.
+inline constexpr int kMaxConfigDepth = 64;
+inline constexpr long kMaxConfigNodes = 200000;
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{4} << 20;   // 4 MiB
+inline constexpr std::size_t kMaxConfigTextBytes = std::size_t{16} << 20;  // 16 MiB
 
 class ConfigNode {
  public:
@@ -76,7 +102,8 @@ class ConfigNode {
 };
 
 /// Loads a YAML file with includes resolved. Throws InputError for a missing
-/// file, a YAML syntax error (with its line:column) or an include cycle.
+/// file, a YAML syntax error (with its line:column), an include cycle or input
+/// beyond the limits above.
 ConfigNode LoadConfigFile(const std::string& path);
 
 /// Parses YAML text (for tests); `name` is used as the file name in marks.

@@ -17,6 +17,13 @@ struct SweepVariable {
   SourceMark mark;
 };
 
+/// The most evaluations one sweep may ask for (a grid's product of points, an
+/// lhs or sobol design's samples, a list's rows), checked at load before any
+/// design is built: a million evaluations is already weeks of CPU on a
+/// flywheel-sized model, and a typing slip (`samples: 2000000000`, four
+/// variables of 1e5 points) would otherwise allocate until the machine runs out.
+inline constexpr long kMaxSweepEvaluations = 1000000;
+
 struct SweepSpec {
   bool enabled = false;
   std::string method = "grid";
