@@ -51,5 +51,40 @@ TEST(Units, Errors) {
   }
 }
 
+// The message of the invalid_argument that ParseQuantityAs throws, or "".
+std::string ErrorOf(const std::string& text, const Dimension& d) {
+  try {
+    ParseQuantityAs(text, d);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The stated limits of units.h: exponents of at most 12, base dimensions of at
+// most 36, and the plausible magnitude per dimension after conversion.
+TEST(Units, RangeLimits) {
+  EXPECT_NE(ErrorOf("600 mm^99999999999", dim::Length())
+                .find("unit exponent '99999999999' in 'mm^99999999999' is out of range"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("1 m^-2147483648", dim::Length()).find("out of range"), std::string::npos);
+  EXPECT_NE(ErrorOf("1 m^12 m^12 m^12 m^12", dim::Length()).find("beyond the power 36"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("1e308 km", dim::Length()),
+            "1e308 km = 1e311 m is outside the plausible range of a length (1e-12 to 1e4 m)");
+  EXPECT_NE(ErrorOf("1e-320 m", dim::Length()).find("outside the plausible range of a length"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("1e-400 m", dim::Length()).find("underflows to zero"), std::string::npos);
+  EXPECT_NE(ErrorOf("-1e308", dim::None()).find("outside the plausible range"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("1e400", dim::None()).find("non-finite"), std::string::npos);
+  // The ends of the ranges, zero and negative values inside them are accepted.
+  EXPECT_DOUBLE_EQ(ParseQuantityAs("10 km", dim::Length()), 1e4);
+  EXPECT_DOUBLE_EQ(ParseQuantityAs("1e-12 m", dim::Length()), 1e-12);
+  EXPECT_DOUBLE_EQ(ParseQuantityAs("0 m", dim::Length()), 0.0);
+  EXPECT_DOUBLE_EQ(ParseQuantityAs("-3 mm", dim::Length()), -3e-3);
+  EXPECT_DOUBLE_EQ(ParseQuantityAs("211 GPa", dim::Pressure()), 211e9);
+}
+
 }  // namespace
 }  // namespace ambsynth
