@@ -831,7 +831,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   // rows do not count).
   Progress progress(fmt::format("optimize '{}'", base.name),
                     std::max(0, static_cast<int>(stages) * spec.multistart * spec.max_evaluations -
-                                    static_cast<int>(store.Rows(run_id).size())),
+                                    static_cast<int>(store.Rows(run_id).size())),  // <= 1e6
                     stderr, isatty(fileno(stderr)) != 0);
   SequentialEvaluator evaluate(root, study_file, spec.variables, &store, run_id, opt.cache,
                                &progress, &sum);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -195,6 +196,17 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
     }
     if (o.pareto.values.empty()) pr.Fail("values", "list at least one epsilon");
     pr.Finish();
+  }
+  {
+    // The evaluation budget (stages x starts x evaluations), in floating point
+    // so that no product of typing slips overflows.
+    const double stages = std::max<double>(1.0, static_cast<double>(o.pareto.values.size()));
+    const double budget = stages * o.multistart * o.max_evaluations;
+    if (budget > static_cast<double>(kMaxSweepEvaluations))
+      r.Fail("max_evaluations",
+             fmt::format("{:.4g} evaluations ({} stage(s) x {} start(s) x {}); an optimisation "
+                         "takes at most {}",
+                         budget, stages, o.multistart, o.max_evaluations, kMaxSweepEvaluations));
   }
   if (const ConfigNode* an = r.Node("acceptance")) {
     MapReader ar(*an, "optimize.acceptance");

@@ -119,6 +119,12 @@ std::vector<Hostile> Cases() {
                    "sweep:\n  method: lhs\n  samples: 2000000000\n  variables:\n"
                    "    - {name: ka, path: model.springs.brgA.k, from: 1e5, to: 1e7}\n",
                84, "asks for 2000000000 evaluations; a sweep takes at most 1000000"});
+  c.push_back({"HugeOptimisationBudget",
+               Base() +
+                   "optimize:\n  max_evaluations: 2000000000\n  multistart: 1000\n  variables:\n"
+                   "    - {name: ka, path: model.springs.brgA.k, from: 1e5, to: 1e7}\n"
+                   "  objective: {metric: modal.first_frequency_hz}\n",
+               83, "2e+12 evaluations (1 stage(s) x 1000 start(s) x 2000000000)"});
   std::string grid = Base() + "sweep:\n  method: grid\n  variables:\n";
   int var = 0;
   for (const char* s : {"brgA.k", "brgB.k", "mount.k", "brgA.c"})

@@ -18,7 +18,8 @@ struct SweepVariable {
 };
 
 /// The most evaluations one sweep may ask for (a grid's product of points, an
-/// lhs or sobol design's samples, a list's rows), checked at load before any
+/// lhs or sobol design's samples, a list's rows; for an optimisation its
+/// stages x multistart x max_evaluations), checked at load before any
 /// design is built: a million evaluations is already weeks of CPU on a
 /// flywheel-sized model, and a typing slip (`samples: 2000000000`, four
 /// variables of 1e5 points) would otherwise allocate until the machine runs out.
