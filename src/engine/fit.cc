@@ -10,6 +10,20 @@ namespace ambsynth {
 
 namespace {
 
+bool StopRequested(const FitProblem& p) { return p.stop_requested && p.stop_requested(); }
+
+// Ends the solve after the iteration in which a stop was requested.
+class StopCallback : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const FitProblem& p) : p_(p) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return StopRequested(p_) ? ceres::SOLVER_ABORT : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const FitProblem& p_;
+};
+
 // Residuals of the scaled parameters u = p / p0 (|p0| > 0) or u = p (p0 = 0),
 // Jacobian by central differences on the model (a black box).
 class Residuals : public ceres::CostFunction {
@@ -33,6 +47,7 @@ class Residuals : public ceres::CostFunction {
     return r;
   }
   bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    if (StopRequested(p_)) return false;  // Ceres rejects the step; the callback ends the solve
     const double* u = params[0];
     const size_t n = unit_.size();
     std::vector<double> r;
@@ -95,11 +110,20 @@ FitResult Fit(const FitProblem& p, int max_iterations) {
   opt.gradient_tolerance = 1e-15;
   opt.parameter_tolerance = 1e-14;
   opt.logging_type = ceres::SILENT;
+  StopCallback stop(p);
+  opt.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
   FitResult r;
   r.p.resize(n);
   for (size_t i = 0; i < n; ++i) r.p[i] = u[i] * unit[i];
+  if (StopRequested(p)) {
+    r.stopped = true;
+    r.cost = summary.final_cost;
+    r.iterations = static_cast<int>(summary.iterations.size());
+    r.message = "Ceres: stopped on request";
+    return r;
+  }
   r.residuals = cost->Eval(u.data());
   r.cost = summary.final_cost;
   r.iterations = static_cast<int>(summary.iterations.size());

@@ -20,7 +20,10 @@ struct Context {
   const OptimizationProblem* p = nullptr;
   bool penalty = false;
   int evaluations = 0;
+  nlopt_opt opt = nullptr;
 };
+
+bool StopRequested(const OptimizationProblem& p) { return p.stop_requested && p.stop_requested(); }
 
 double Violation(const OptimizationProblem& p, const std::vector<double>& x) {
   double v = 0.0;
@@ -34,6 +37,8 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
   std::vector<double> xv(x, x + n);
   ++c->evaluations;
   double f = c->p->objective(xv);
+  // NLopt checks the flag after this evaluation and returns NLOPT_FORCED_STOP.
+  if (StopRequested(*c->p)) nlopt_force_stop(c->opt);
   if (c->penalty)
     for (const auto& g : c->p->constraints) {
       const double v = std::max(0.0, g(xv));
@@ -71,7 +76,7 @@ OptimizationResult RunNlopt(const OptimizationProblem& p, const OptimizerOptions
   const unsigned n = static_cast<unsigned>(x.size());
   nlopt_srand(static_cast<unsigned long>(o.seed));
   nlopt_opt opt = nlopt_create(a.id, n);
-  Context ctx{&p, !a.constraints && !p.constraints.empty(), 0};
+  Context ctx{&p, !a.constraints && !p.constraints.empty(), 0, opt};
   nlopt_set_lower_bounds(opt, p.lower.data());
   nlopt_set_upper_bounds(opt, p.upper.data());
   nlopt_set_min_objective(opt, NloptObjective, &ctx);
@@ -94,11 +99,20 @@ OptimizationResult RunNlopt(const OptimizationProblem& p, const OptimizerOptions
   nlopt_destroy(opt);
   OptimizationResult r;
   r.x = x;
-  r.f = p.objective(x);
   r.evaluations = ctx.evaluations;
+  r.stopped = rc == NLOPT_FORCED_STOP;
+  if (r.stopped) {
+    // No evaluation after a stop request: the caller reports the stored rows.
+    r.f = std::numeric_limits<double>::quiet_NaN();
+    r.max_violation = std::numeric_limits<double>::infinity();
+    r.message = fmt::format("NLopt {}: stopped on request", name);
+    return r;
+  }
+  r.f = p.objective(x);
   r.max_violation = Violation(p, x);
   r.feasible = r.max_violation <= o.constraint_tolerance * 10;
-  r.message = fmt::format("NLopt {}: return code {}", name, static_cast<int>(rc));
+  // NLopt's own name of the outcome (e.g. XTOL_REACHED, MAXEVAL_REACHED).
+  r.message = fmt::format("NLopt {}: {}", name, nlopt_result_to_string(rc));
   if (rc < 0 && rc != NLOPT_ROUNDOFF_LIMITED) r.message += " (failure)";
   return r;
 }
@@ -135,11 +149,21 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    // After a stop request every evaluation fails until Ipopt reaches its
+    // intermediate callback (at most one iteration's line search later).
+    if (StopRequested(p_)) return false;
     ++evaluations_;
     f = p_.objective(std::vector<double>(x, x + n));
     return std::isfinite(f);
   }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !StopRequested(p_);  // false: Ipopt ends with User_Requested_Stop
+  }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    if (StopRequested(p_)) return false;
     Gradient(p_.objective, n, x, g);
     return true;
   }
@@ -172,8 +196,10 @@ class Tnlp : public Ipopt::TNLP {
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     out_->x.assign(x, x + n);
     out_->f = obj;
-    out_->message = fmt::format("Ipopt: status {}", static_cast<int>(status));
     out_->evaluations = evaluations_;
+    out_->stopped = status == Ipopt::USER_REQUESTED_STOP || StopRequested(p_);
+    out_->message = out_->stopped ? std::string("Ipopt: stopped on request")
+                                  : fmt::format("Ipopt: status {}", static_cast<int>(status));
   }
 
  private:
@@ -209,6 +235,12 @@ OptimizationResult RunIpopt(const OptimizationProblem& p, const OptimizerOptions
   if (app->Initialize() != Ipopt::Solve_Succeeded)
     throw std::runtime_error("Ipopt: initialisation failed");
   app->OptimizeTNLP(nlp);
+  if (r.stopped || StopRequested(p)) {
+    r.stopped = true;
+    r.message = "Ipopt: stopped on request";
+    r.max_violation = std::numeric_limits<double>::infinity();
+    return r;
+  }
   r.max_violation = r.x.empty() ? std::numeric_limits<double>::infinity() : Violation(p, r.x);
   r.feasible = r.max_violation <= o.constraint_tolerance * 10;
   return r;
@@ -229,17 +261,17 @@ OptimizationResult Optimize(const OptimizationProblem& p, const OptimizerOptions
     q.x0 = x0;
     if (o.algorithm == "IPOPT") return RunIpopt(q, o);
     OptimizationResult r = RunNlopt(q, o, o.algorithm, x0);
-    if (o.polish) {
+    if (o.polish && !r.stopped) {
       const std::string local = p.constraints.empty() ? "BOBYQA" : "COBYLA";
       OptimizationResult l = RunNlopt(q, o, local, r.x);
       l.evaluations += r.evaluations;
       l.message = r.message + "; polished by " + l.message;
-      if (l.feasible || !r.feasible) r = l;
+      if (l.stopped || l.feasible || !r.feasible) r = l;
     }
     return r;
   };
   OptimizationResult best = once(p.x0);
-  if (o.multistart > 1) {
+  if (o.multistart > 1 && !best.stopped) {
     // Further starts: the first points of the Sobol sequence scaled to the
     // bounds (deterministic; seed 0, so the same for every seed); the best
     // result wins, feasible before infeasible, then by objective.
@@ -250,6 +282,11 @@ OptimizationResult Optimize(const OptimizationProblem& p, const OptimizerOptions
       for (size_t i = 0; i < n; ++i) x0[i] = p.lower[i] + u[i] * (p.upper[i] - p.lower[i]);
       OptimizationResult r = once(x0);
       evaluations += r.evaluations;
+      if (r.stopped) {
+        best.stopped = true;
+        best.message += "; stopped on request in a further start";
+        break;
+      }
       if ((r.feasible && !best.feasible) || (r.feasible == best.feasible && r.f < best.f)) best = r;
     }
     best.evaluations = evaluations;

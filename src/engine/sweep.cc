@@ -530,6 +530,20 @@ class RunDirectory {
 
 void RequestSweepStop() { g_stop.store(true); }
 
+namespace {
+
+// A stop request applies to the run in progress: cleared when the run returns
+// (normally or by an exception), so that the next run in the process starts
+// afresh.
+struct StopScope {
+  StopScope() = default;
+  StopScope(const StopScope&) = delete;
+  StopScope& operator=(const StopScope&) = delete;
+  ~StopScope() { g_stop.store(false); }
+};
+
+}  // namespace
+
 std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
   std::vector<std::vector<double>> out;
   const size_t nv = spec.variables.size();
@@ -612,6 +626,7 @@ void CheckSweep(const ConfigNode& root, const std::string& study_file) {
 
 SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, const std::string& dir,
                       const SweepOptions& opt) {
+  const StopScope stop_scope;
   const std::string started = UtcNowIso();  // of this run (a resumed one: of the resume)
   const Study base = ParseStudy(root, study_file);
   if (!base.sweep.enabled) throw std::logic_error("RunSweep: the study has no sweep");
@@ -715,13 +730,16 @@ class SequentialEvaluator {
   size_t stored() const { return stored_.size(); }
 
   /// Metrics of x (empty when the evaluation failed); `ok` set accordingly.
-  /// Throws std::runtime_error("stopped") after a stop request.
+  /// After a stop request nothing new is evaluated: the call returns empty
+  /// metrics with `ok` false and stopped() becomes true (replays and points
+  /// seen before still answer), so the optimiser ends by its own mechanism.
   const std::map<std::string, double>& operator()(const std::vector<double>& x_raw, bool* ok) {
     if (!(x_raw == memo_x_)) Eval(x_raw);
     *ok = memo_ok_;
     return memo_m_;
   }
   void Forget() { memo_x_.clear(); }  // the next call looks x up again
+  bool stopped() const { return stopped_; }
 
  private:
   void Eval(const std::vector<double>& x_raw) {
@@ -747,7 +765,13 @@ class SequentialEvaluator {
         if (!v.is_null()) memo_m_[k] = v.get<double>();
       ++sum_->skipped;
     } else {
-      if (g_stop.load()) throw std::runtime_error("stopped");
+      if (g_stop.load()) {
+        stopped_ = true;
+        memo_ok_ = false;
+        memo_x_.clear();  // not memoised: the point was not evaluated
+        --next_id_;       // its id is the next run's (a resume evaluates it)
+        return;
+      }
       Store::Row row;
       row.eval_id = id;
       row.worker = 0;
@@ -774,19 +798,10 @@ class SequentialEvaluator {
   std::vector<double> memo_x_;
   std::map<std::string, double> memo_m_;
   bool memo_ok_ = false;
+  bool stopped_ = false;
 };
 
-// Runs a sequential search; a stop request (SequentialEvaluator throws
-// "stopped") marks the run interrupted instead of failing it.
-template <class F>
-void UntilStopped(F&& search, SweepSummary* sum) {
-  try {
-    search();
-  } catch (const std::runtime_error&) {
-    if (!g_stop.load()) throw;
-    sum->interrupted = true;
-  }
-}
+bool StopRequested() { return g_stop.load(); }
 
 // The optimum as --set overrides of the study (one PATH=VALUE per line), so
 // that `ambsynth run STUDY --single --set-file best_overrides.txt` re-runs the
@@ -813,6 +828,7 @@ double ConstraintValue(const MetricBound& b, const std::map<std::string, double>
 
 SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,
                              const std::string& dir, const SweepOptions& opt) {
+  const StopScope stop_scope;
   const std::string started = UtcNowIso();  // of this run (a resumed one: of the resume)
   const Study base = ParseStudy(root, study_file);
   if (!base.optimize.enabled)
@@ -896,8 +912,11 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
           return memo_ok ? ConstraintValue(b, *memo, lower) : 1.0;
         });
       }
+    prob.stop_requested = StopRequested;
     evaluate.Forget();  // a new stage starts from x0 (seen before: not evaluated again)
-    UntilStopped([&] { message = Optimize(prob, oo).message; }, &sum);
+    const OptimizationResult res = Optimize(prob, oo);
+    message = res.message;
+    sum.interrupted = res.stopped || evaluate.stopped();
   }
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
@@ -1044,6 +1063,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
 
 SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const std::string& dir,
                     const SweepOptions& opt) {
+  const StopScope stop_scope;
   const std::string started = UtcNowIso();
   const Study base = ParseStudy(root, study_file);
   if (!base.fit.enabled) throw std::logic_error("RunFit: the study has no fit block");
@@ -1087,8 +1107,9 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   openblas_set_num_threads(1);
   spdlog::info("fit '{}': {} variable(s) to {} value(s) of {}", base.name, spec.variables.size(),
                spec.data.size(), spec.data_file);
-  FitResult fr;
-  UntilStopped([&] { fr = Fit(fp, spec.max_iterations); }, &sum);
+  fp.stop_requested = StopRequested;
+  const FitResult fr = Fit(fp, spec.max_iterations);
+  sum.interrupted = fr.stopped || evaluate.stopped();
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());

@@ -1,5 +1,8 @@
-// Sweep engine: designs of experiments, failure capture, the SQLite store and
-// resume after SIGKILL (the rows equal an uninterrupted run's).
+// Sweep engine: designs of experiments, failure capture, the SQLite store,
+// resume after SIGKILL (the rows equal an uninterrupted run's) and SIGINT of
+// an NLopt or Ipopt optimisation and a Ceres fit (each stopped by its own
+// mechanism: exit code 1, "complete": false, and --resume completes the run
+// with the rows of an uninterrupted one).
 #include "ambsynth/engine/sweep.h"
 
 #include <gtest/gtest.h>
@@ -358,6 +361,117 @@ TEST(Optimize, FailedAcceptanceExitsWithCode1) {
   EXPECT_FALSE(j["acceptance"]["passed"].get<bool>());
   EXPECT_NEAR(j["optimum"]["objective"].get<double>(), 30.0, 1e-3);
 }
+
+// SIGINT part-way through a sequential search (README "Sweeps, optimisation and
+// co-design"): the optimiser stops through its own mechanism (engine/optimize.h,
+// engine/fit.h), the run exits with code 1 and "complete": false, the store
+// holds every finished evaluation, and --resume replays them and completes the
+// run with the rows of an uninterrupted one. The shafts are refined (200 or 60
+// elements) so that one evaluation takes 10-200 ms and the signal lands
+// part-way.
+struct Interrupt {
+  std::string name;
+  std::string study;
+  std::vector<std::string> sets;
+  std::string block;  ///< summary.json key: optimize or fit
+  int after_rows;     ///< SIGINT once the store holds this many rows
+};
+
+void PrintTo(const Interrupt& c, std::ostream* os) { *os << c.name; }
+
+class Interrupted : public ::testing::TestWithParam<Interrupt> {};
+
+TEST_P(Interrupted, StopsByItsOwnMechanismAndResumesToTheUninterruptedRows) {
+  const Interrupt& c = GetParam();
+  TempDir dir;
+  const std::string study = SourcePath(c.study);
+  std::string sets;
+  for (const auto& s : c.sets) sets += " --set " + s;
+  const auto ref = RunCli("run " + study + " --out " + dir.File("ref") + sets);
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const auto ref_rows = StoreRows(dir.File("ref/store.sqlite"));
+  ASSERT_GT(static_cast<int>(ref_rows.size()), c.after_rows + 5);
+
+  const std::string out = dir.File("run");
+  const std::string err = dir.File("err.txt");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cli = AMBSYNTH_CLI;
+    freopen("/dev/null", "w", stdout);
+    freopen(err.c_str(), "w", stderr);
+    std::vector<std::string> args = {cli, "run", study, "--out", out};
+    for (const auto& s : c.sets) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(cli.c_str(), argv.data());
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  bool exited_early = false;
+  int status = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    if (StoreCount(out + "/store.sqlite") >= c.after_rows) break;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited_early = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited_early) << "the run exited before the signal (status " << status << ")";
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const std::string err_text = ::ambsynth::testing::ReadText(err);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping: " << err_text;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << err_text;
+  EXPECT_NE(err_text.find("--resume"), std::string::npos) << err_text;
+  const nlohmann::json part =
+      nlohmann::json::parse(::ambsynth::testing::ReadText(out + "/summary.json"));
+  EXPECT_EQ(part[c.block]["complete"], false) << part.dump();
+  const auto part_rows = StoreRows(out + "/store.sqlite");
+  EXPECT_GE(static_cast<int>(part_rows.size()), c.after_rows);
+  ASSERT_LT(part_rows.size(), ref_rows.size()) << "the signal came after the last evaluation";
+  for (size_t i = 0; i < part_rows.size(); ++i)
+    EXPECT_EQ(part_rows[i], ref_rows[i]) << "evaluation " << i << " before the stop";
+
+  const auto res = RunCli("run " + study + " --out " + out + " --resume" + sets);
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const nlohmann::json done =
+      nlohmann::json::parse(::ambsynth::testing::ReadText(out + "/summary.json"));
+  EXPECT_EQ(done[c.block]["complete"], true) << done.dump();
+  EXPECT_EQ(StoreRows(out + "/store.sqlite"), ref_rows);
+  const nlohmann::json whole =
+      nlohmann::json::parse(::ambsynth::testing::ReadText(dir.File("ref/summary.json")));
+  if (c.block == "optimize") {
+    EXPECT_EQ(done["optimum"], whole["optimum"]);
+  } else {
+    EXPECT_EQ(done["fit"]["parameters"], whole["fit"]["parameters"]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Searches, Interrupted,
+    ::testing::Values(
+        Interrupt{"NloptCobyla",
+                  "tests/engine/data/optimize_small.yaml",
+                  {"model.bodies.shaft.sections.0.elements=200"},
+                  "optimize",
+                  8},
+        Interrupt{"Ipopt",
+                  "tests/engine/data/optimize_small.yaml",
+                  {"model.bodies.shaft.sections.0.elements=200", "optimize.algorithm=IPOPT"},
+                  "optimize",
+                  8},
+        Interrupt{"CeresFit",
+                  "tests/engine/data/fit_small.yaml",
+                  {"model.bodies.shaft.sections.0.elements=60"},
+                  "fit",
+                  40}),
+    [](const ::testing::TestParamInfo<Interrupt>& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace ambsynth

@@ -5,6 +5,12 @@
 // black box (a study evaluation), so the Jacobian is by central numeric
 // differences on the model; parameters are scaled to O(1) internally by their
 // initial values.
+//
+// Stopping: `FitProblem::stop_requested` is polled before every model
+// evaluation and after every iteration; once it returns true the model is not
+// evaluated again, Ceres is ended by its own mechanism (an IterationCallback
+// returning SOLVER_ABORT; a failing cost evaluation in between), no exception
+// crosses Ceres' frames, and the result has `stopped` set.
 #pragma once
 
 #include <functional>
@@ -18,6 +24,7 @@ struct FitProblem {
   std::vector<double> measured, scale;  ///< scale 0: |measured|
   std::function<std::vector<double>(const std::vector<double>&)> model;
   double huber = 0.0;  ///< 0: plain least squares
+  std::function<bool()> stop_requested;  ///< empty: never stop early
 };
 
 struct FitResult {
@@ -26,6 +33,7 @@ struct FitResult {
   double cost = 0.0;
   int iterations = 0;
   bool converged = false;
+  bool stopped = false;  ///< stopped on request (p: the last accepted iterate; no residuals)
   std::string message;
 };
 

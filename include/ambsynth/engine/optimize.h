@@ -18,6 +18,13 @@
 // Ceres (least squares, model updating): engine/fit.h.
 //
 // Every algorithm is deterministic for a given seed (NLopt's random seed is set).
+//
+// Stopping: `OptimizationProblem::stop_requested` is polled after every
+// objective evaluation; once it returns true the optimiser is stopped through
+// its own mechanism (nlopt_force_stop; Ipopt's intermediate callback returning
+// false and eval_f failing), never by an exception through NLopt's C or
+// Ipopt's frames, and the result has `stopped` set. No further starts or
+// polishing run after a stop.
 #pragma once
 
 #include <functional>
@@ -30,6 +37,8 @@ struct OptimizationProblem {
   std::vector<double> lower, upper, x0;
   std::function<double(const std::vector<double>&)> objective;
   std::vector<std::function<double(const std::vector<double>&)>> constraints;  ///< g(x) <= 0
+  /// Polled after each objective evaluation (empty: never stop early).
+  std::function<bool()> stop_requested;
 };
 
 struct OptimizerOptions {
@@ -55,6 +64,7 @@ struct OptimizationResult {
   double max_violation = 0.0;  ///< max_i max(0, g_i(x))
   bool feasible = false;       ///< max_violation <= constraint_tolerance
   int evaluations = 0;         ///< objective evaluations
+  bool stopped = false;        ///< stopped on request (x, f: the last start's state)
   std::string message;
 };
 

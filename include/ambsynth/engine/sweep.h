@@ -95,7 +95,12 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
 SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const std::string& dir,
                     const SweepOptions& options);
 
-/// Asks a running sweep to stop after the evaluations in flight (signal-safe).
+/// Asks a running sweep, optimisation or fit to stop after the evaluations in
+/// flight (signal-safe). The optimisers end through their own mechanisms
+/// (engine/optimize.h, engine/fit.h); the run returns with `interrupted` set,
+/// its summary says `"complete": false`, and the store keeps every finished
+/// evaluation (`--resume` continues). The request is cleared when the run
+/// returns.
 void RequestSweepStop();
 
 }  // namespace ambsynth
