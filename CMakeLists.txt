@@ -68,19 +68,28 @@ if(GIT_FOUND)
 endif()
 set(AMBSYNTH_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 configure_file(cmake/version.h.in ${AMBSYNTH_GENERATED_DIR}/ambsynth/version.h @ONLY)
-# plotly.js (third_party/plotly, vendored from npm) compiled into the binary for
-# the self-contained HTML reports (src/report/html_report.cc).
-set(AMBSYNTH_PLOTLY_CC ${AMBSYNTH_GENERATED_DIR}/plotly_js.cc)
-add_custom_command(
-  OUTPUT ${AMBSYNTH_PLOTLY_CC}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/third_party/plotly/plotly.min.js
-          -DOUTPUT=${AMBSYNTH_PLOTLY_CC} -DSYMBOL=kPlotlyJs
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/third_party/plotly/plotly.min.js
-          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
-  COMMENT "Embedding plotly.min.js"
-  VERBATIM)
-add_library(ambsynth_core ${AMBSYNTH_SOURCES} ${AMBSYNTH_PLOTLY_CC})
+# Text files compiled into the binary, so that it needs no source tree at run
+# time: plotly.js (third_party/plotly, vendored from npm) and the reports' own
+# JavaScript (src/report/js) for the self-contained HTML reports.
+function(ambsynth_embed_text input symbol out_var)
+  set(output ${AMBSYNTH_GENERATED_DIR}/${symbol}.cc)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${output} -DSYMBOL=${symbol}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${input} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+    COMMENT "Embedding ${input}"
+    VERBATIM)
+  set(${out_var} ${output} PARENT_SCOPE)
+endfunction()
+ambsynth_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/third_party/plotly/plotly.min.js kPlotlyJs
+                    AMBSYNTH_PLOTLY_CC)
+ambsynth_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/src/report/js/report.js kReportJs
+                    AMBSYNTH_REPORT_JS_CC)
+ambsynth_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/src/report/js/compare.js kCompareJs
+                    AMBSYNTH_COMPARE_JS_CC)
+add_library(ambsynth_core ${AMBSYNTH_SOURCES} ${AMBSYNTH_PLOTLY_CC} ${AMBSYNTH_REPORT_JS_CC}
+                          ${AMBSYNTH_COMPARE_JS_CC})
 add_library(ambsynth::core ALIAS ambsynth_core)
 target_include_directories(ambsynth_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

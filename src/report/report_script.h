@@ -1,11 +1,18 @@
-// The hand-written JavaScript of the HTML report and the comparison: reads the
-// embedded JSON (<script id="report-data">) and draws every <div class="plot">
-// with plotly.js (2-D SVG traces only). Private to src/report.
+// The hand-written JavaScript of the HTML report and the comparison
+// (src/report/js/*.js, embedded into the binary by cmake/embed_text.cmake):
+// reads the embedded JSON (<script id="report-data">) and draws every
+// <div class="plot"> with plotly.js (2-D SVG traces only). Private to
+// src/report.
 #pragma once
+
+#include <string>
 
 namespace ambsynth {
 
-/// Shared helpers and the report's figure builders (by div id).
-const char* ReportScript();
+/// Shared helpers and the report's figure builders (by div id): js/report.js.
+const std::string& ReportScript();
+
+/// The comparison's extra builders, placed before ReportScript(): js/compare.js.
+const std::string& CompareScript();
 
 }  // namespace ambsynth
