@@ -2,7 +2,8 @@
 // critical speed (UCS) map.
 //
 // Tracking: modes at neighbouring speeds are paired by the modal assurance
-// criterion on the translational DOFs (greedy, highest MAC first, only pairs
+// criterion on all DOFs, rotations weighted by the model's mean element length
+// (analysis/modal.h Mac; greedy, highest MAC first, only pairs
 // with MAC >= mac_threshold and the same whirl sense unless one is mixed);
 // a mode keeps its id across the speed list, an unpaired mode gets a new id.
 // Ids are numbered in order of frequency at the first speed.

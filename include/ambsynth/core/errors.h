@@ -9,8 +9,12 @@
 // "... (truncated, N bytes)", and a message longer than 1000 bytes keeps its
 // first and last 400 bytes. message(), key() and value() stay unchanged.
 // The CLI maps InputError to exit code 2. A broken internal assumption is an
-// AMB_CHECK failure (InternalError, exit code 3). Numerical non-convergence is
-// never an exception: it is a status in the analysis Result.
+// AMB_CHECK failure (InternalError, exit code 3). Numerical non-convergence
+// of an analysis (an unrefined eigenpair, a convergence check that moved) is a
+// status in its Result, reported with the result. A solver failure that leaves
+// no result at all (a singular frequency-response matrix, a closed-loop basis
+// that could not be built) is a std::runtime_error: a sweep records it as a
+// failed evaluation with its message and goes on; a single run exits with 3.
 #pragma once
 
 #include <stdexcept>
