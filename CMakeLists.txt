@@ -5,6 +5,7 @@ project(ambsynth VERSION 0.1.0 LANGUAGES C CXX)
 option(BUILD_TESTING "Build the GoogleTest suites" ON)
 option(AMBSYNTH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(AMBSYNTH_WERROR "Treat warnings as errors" OFF)
+option(AMBSYNTH_FUZZ "Instrument everything for libFuzzer + ASan/UBSan and build tests/fuzz (Clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,6 +41,21 @@ set(AMBSYNTH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
     -Wold-style-cast -Wcast-align -Woverloaded-virtual)
 if(AMBSYNTH_WERROR)
   list(APPEND AMBSYNTH_WARNINGS -Werror)
+endif()
+
+# ---- Fuzzing (tests/fuzz, scripts/fuzz.sh) ---------------------------------
+# Before the core library: the compile options apply to the targets created
+# after them. Everything is instrumented (fuzzer-no-link: coverage for
+# libFuzzer); only config_fuzzer links libFuzzer itself (-fsanitize=fuzzer).
+# UBSan aborts on its first report so that libFuzzer records the input.
+if(AMBSYNTH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AMBSYNTH_FUZZ needs Clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- Core library ------------------------------------------------------------

@@ -1,0 +1,2 @@
+>
+  a block scalar as the whole document
