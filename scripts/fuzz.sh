@@ -109,6 +109,11 @@ echo "fuzz: ${SECONDS_TO_FUZZ} s, seed ${FUZZ_SEED}, corpus $CORPUS"
 "$FUZZER" "${FLAGS[@]}" -max_total_time="$SECONDS_TO_FUZZ" -seed="$FUZZ_SEED" \
   "$CORPUS" "$SEEDS" "$ROOT/tests/fuzz/regressions" >"$WORK/fuzz.log" 2>&1 || status=$?
 grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::|^Done ' "$WORK/fuzz.log" || true
+if [ "$status" -eq 72 ] && ! compgen -G "$ARTIFACTS/*" >/dev/null; then
+  # libFuzzer's exit code for SIGINT/SIGTERM: no finding, but no clean run.
+  echo "fuzz: interrupted by a signal; no artefacts; work directory kept: $WORK"
+  exit "$status"
+fi
 if [ "$status" -ne 0 ] || compgen -G "$ARTIFACTS/*" >/dev/null; then
   tail -n 80 "$WORK/fuzz.log"
   report

@@ -3,19 +3,25 @@
 # into build-asan/ and runs the CTest suite there. The tests that start the
 # CLI start this instrumented binary too.
 #
-#   bash scripts/sanitize.sh             # the full suite (30-60 min on 2 cores)
-#   bash scripts/sanitize.sh -L fast     # the fast tier
-#   bash scripts/sanitize.sh -R Config   # any other ctest arguments
+#   bash scripts/sanitize.sh             # every tier but integration (~35 min on 2 cores)
+#   bash scripts/sanitize.sh -L fast     # the fast tier (~2 min once built)
+#   bash scripts/sanitize.sh -LE 'codesign|integration'   # a quicker full-physics pass
+#   bash scripts/sanitize.sh -R .        # everything, integration included
 #
 # Any ASan report (memory error, leak) or UBSan report aborts the test that
 # hit it, which CTest reports as failed with the sanitizer's stack in its
 # output. Needs the packages of scripts/setup.sh (GCC ships the runtimes).
 #
-# The integration tier runs too: the browser, nightly-script and SciPy tests
-# drive the instrumented CLI through real report, compare and export runs
-# (Chromium, jq and Python themselves are not instrumented and ignore the
-# sanitizer variables). Leave it out with `-LE integration` when the
-# Chromium/npm setup is missing or for a quicker run.
+# Arguments replace the default `-LE integration`. The integration tier
+# (nightly script, SciPy export, browser report) only drives the CLI through
+# flagship runs whose code the slow tier already covers under the sanitizers,
+# and its fixed 300 s TIMEOUTs are sized for uninstrumented builds: under ASan
+# on 2 shared cores nightly_script (three flagship runs of ~155 s) times out
+# and report_browser needs ~260 s, so by default they would only add noise.
+#
+# A leak whose stack stops inside a system library (built without frame
+# pointers): rerun that test with ASAN_OPTIONS=...:fast_unwind_on_malloc=0 for
+# the full stack down to our code.
 #
 # Third-party false positives go to scripts/lsan.supp (leaks) and
 # scripts/ubsan.supp, each entry with its reason; never our own code.
@@ -42,4 +48,5 @@ CC=gcc CXX=g++ cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDeb
   -DAMBSYNTH_BUILD_BENCHMARKS=OFF -DBUILD_TESTING=ON >/dev/null
 cmake --build "$BUILD_DIR" -j "$(nproc)"
 
+[ $# -gt 0 ] || set -- -LE integration
 ctest --test-dir "$BUILD_DIR" -j "$(nproc)" --output-on-failure "$@"

@@ -54,6 +54,12 @@ std::string Escape(std::string_view s) {
       out += "\\r";
     } else if (n == 0 || c < 0x20 || c == 0x7F) {
       out += fmt::format("\\x{:02X}", c);
+    } else if (n == 2 && c == 0xC2 && static_cast<unsigned char>(s[i + 1]) < 0xA0) {
+      // A C1 control (U+0080-U+009F, e.g. U+009B, which some terminals read
+      // as CSI): escaped byte by byte like the C0 controls.
+      out += fmt::format("\\x{:02X}\\x{:02X}", c, static_cast<unsigned char>(s[i + 1]));
+      i += 2;
+      continue;
     } else {
       out.append(s.substr(i, n));
       i += n;

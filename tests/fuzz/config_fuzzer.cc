@@ -173,9 +173,14 @@ void CheckRendered(const ambsynth::InputError& e) {
   const std::string_view what = e.what();
   if (ambsynth::FindBadTextByte(what) != std::string_view::npos)
     Die("InputError::what() is not UTF-8 text: " + std::string(what));
-  for (const char c : what)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)
+  for (size_t i = 0; i < what.size(); ++i) {
+    const auto c = static_cast<unsigned char>(what[i]);
+    // C0 and DEL; C1 (U+0080-U+009F) is 0xC2 0x80-0x9F in UTF-8.
+    const bool c1 =
+        c == 0xC2 && i + 1 < what.size() && static_cast<unsigned char>(what[i + 1]) < 0xA0;
+    if (c < 0x20 || c == 0x7F || c1)
       Die("InputError::what() holds a control character: " + std::string(what));
+  }
   // Mark (escaped: at most 4 bytes per byte), message (1000 bytes escaped,
   // or 2 x 400 + the omission note), key and value (200 bytes escaped, plus
   // the truncation note), and the fixed text around them.
