@@ -70,6 +70,11 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # The loader does no linear algebra; OpenBLAS's idle thread pool only costs.
 export OPENBLAS_NUM_THREADS=1
 
+# Leak detection stays on (libFuzzer's default with ASan): yaml-cpp keeps the
+# nodes of a document in one shared pool (detail::memory_holder) and links
+# them by plain pointers, so a recursive alias (`a: &a [*a]`, see
+# tests/fuzz/regressions/recursive_alias.yaml) is no shared_ptr cycle and
+# leaks nothing; a leak report is a real finding.
 FLAGS=(
   -rss_limit_mb=2048 -timeout=10 -max_len=16384
   -dict="$ROOT/tests/fuzz/yaml.dict"
@@ -86,8 +91,9 @@ report() {
     head -c 4096 "$a" | cat -v
     echo
   done
-  echo "fuzz: reproduce with (cd studies && $FUZZER $ARTIFACTS/<file>); minimise with"
-  echo "      -minimize_crash=1 -runs=10000; then add the input as tests/fuzz/regressions/<name>.yaml"
+  echo "fuzz: reproduce: (cd studies && AMBSYNTH_FUZZ_VERBOSE=1 $FUZZER $ARTIFACTS/<file>)"
+  echo "      minimise: add -minimize_crash=1 -runs=10000 -artifact_prefix=$ARTIFACTS/min-"
+  echo "      then add the input as tests/fuzz/regressions/<what-it-broke>.yaml"
   echo "fuzz: work directory kept: $WORK"
 }
 
@@ -100,6 +106,7 @@ if [ -e "${regressions[0]}" ]; then
   "$FUZZER" "${FLAGS[@]}" "${regressions[@]}" >"$WORK/regressions.log" 2>&1 || status=$?
   if [ "$status" -ne 0 ]; then
     tail -n 60 "$WORK/regressions.log"
+    echo "fuzz: a regression input of tests/fuzz/regressions fails again (the log above names it)"
     report
     exit "$status"
   fi

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <system_error>
 
 #include "ambsynth/core/errors.h"
@@ -105,6 +106,21 @@ bool ContainsCurrentDirectory(const std::string& dir) {
   for (; ai != a.end() && hi != h.end(); ++ai, ++hi)
     if (*ai != *hi) return false;
   return ai == a.end();
+}
+
+void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st))
+    throw std::invalid_argument(fmt::format("{}: cannot open file", path));
+  if (!std::filesystem::is_regular_file(st))
+    throw std::invalid_argument(
+        fmt::format("{}: not a regular file (a directory, device or pipe)", path));
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw std::invalid_argument(fmt::format("{}: {} bytes, more than the {} MiB an input file may "
+                                            "hold",
+                                            path, size, max_bytes >> 20));
 }
 
 }  // namespace ambsynth

@@ -73,20 +73,29 @@ std::string Num(double v) { return fmt::format("{:.17g}", v); }
 class Store {
  public:
   explicit Store(const std::string& path) {
-    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
-      throw std::runtime_error(
-          fmt::format("cannot open the result store {}: {}", path, sqlite3_errmsg(db_)));
-    // Readers (a report, a test, another resume check) may hold the database
-    // for a moment: wait for them instead of failing the insert.
-    sqlite3_busy_timeout(db_, 30000);
-    Exec("PRAGMA journal_mode=WAL");
-    Exec("PRAGMA synchronous=NORMAL");
-    Exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
-    Exec(
-        "CREATE TABLE IF NOT EXISTS evaluations (run_id TEXT, eval_id INTEGER, params TEXT, "
-        "metrics TEXT, "
-        "status TEXT, message TEXT, started TEXT, finished TEXT, seconds REAL, worker INTEGER, "
-        "details TEXT, PRIMARY KEY (run_id, eval_id))");
+    // sqlite3_open allocates a handle even when it fails, and a damaged file
+    // fails in the first statement: close the handle on every failure here
+    // (the destructor does not run for a constructor that throws).
+    try {
+      if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
+        throw std::runtime_error(
+            fmt::format("cannot open the result store {}: {}", path, sqlite3_errmsg(db_)));
+      // Readers (a report, a test, another resume check) may hold the database
+      // for a moment: wait for them instead of failing the insert.
+      sqlite3_busy_timeout(db_, 30000);
+      Exec("PRAGMA journal_mode=WAL");
+      Exec("PRAGMA synchronous=NORMAL");
+      Exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
+      Exec(
+          "CREATE TABLE IF NOT EXISTS evaluations (run_id TEXT, eval_id INTEGER, params TEXT, "
+          "metrics TEXT, "
+          "status TEXT, message TEXT, started TEXT, finished TEXT, seconds REAL, worker INTEGER, "
+          "details TEXT, PRIMARY KEY (run_id, eval_id))");
+    } catch (...) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw;
+    }
   }
   ~Store() { sqlite3_close(db_); }
   Store(const Store&) = delete;

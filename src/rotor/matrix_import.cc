@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "ambsynth/core/files.h"
 
 namespace ambsynth {
 
@@ -13,9 +16,17 @@ namespace {
 [[noreturn]] void Bad(const std::string& path, int line, const std::string& msg) {
   throw std::invalid_argument(fmt::format("{}:{}: {}", path, line, msg));
 }
+
+// An imported model: at most 1e6 rows (250,000 nodes) and 256 MiB of text
+// (a dense 1000-DOF matrix is about 30 MB).
+constexpr long kMaxImportDim = 1000000;
+constexpr std::uintmax_t kMaxImportBytes = std::uintmax_t{256} << 20;
 }  // namespace
 
 SparseMatrixD ReadMatrixMarket(const std::string& path) {
+  CheckInputFile(path, kMaxImportBytes);
+  std::error_code size_ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_ec);
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("{}: cannot open file", path));
   std::string line;
@@ -42,11 +53,17 @@ SparseMatrixD ReadMatrixMarket(const std::string& path) {
     if (!(hs >> rows >> cols >> nnz)) Bad(path, ln, "expected 'rows cols entries'");
   } else {
     if (!(hs >> rows >> cols)) Bad(path, ln, "expected 'rows cols'");
-    nnz = rows * cols;
   }
-  if (rows <= 0 || cols <= 0 || nnz < 0) Bad(path, ln, "bad matrix size");
+  if (rows <= 0 || cols <= 0 || rows > kMaxImportDim || cols > kMaxImportDim)
+    Bad(path, ln, fmt::format("bad matrix size {} x {} (at most {} rows and columns)", rows, cols,
+                              kMaxImportDim));
+  if (!coordinate) nnz = rows * cols;  // both <= 1e6: no overflow
+  if (nnz < 0 || static_cast<double>(nnz) > static_cast<double>(rows) * static_cast<double>(cols))
+    Bad(path, ln, fmt::format("bad entry count {} for a {} x {} matrix", nnz, rows, cols));
+  // Every entry takes at least two bytes of text: the file bounds what to reserve.
+  const long can_hold = size_ec ? 0 : static_cast<long>(bytes / 2);
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(static_cast<size_t>(nnz) * (symmetric ? 2 : 1));
+  t.reserve(static_cast<size_t>(std::min(nnz, can_hold)) * (symmetric ? 2 : 1));
   for (long k = 0; k < nnz; ++k) {
     if (!std::getline(in, line)) Bad(path, ln, fmt::format("expected {} entries, got {}", nnz, k));
     ++ln;
@@ -80,6 +97,7 @@ void WriteMatrixMarket(const std::string& path, const SparseMatrixD& m) {
 }
 
 std::vector<std::pair<int, int>> ReadDofMap(const std::string& path, int* nodes) {
+  CheckInputFile(path, kMaxImportBytes);
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("{}: cannot open file", path));
   std::string line;

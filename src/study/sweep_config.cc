@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
+#include "ambsynth/core/files.h"
 #include "ambsynth/study/config_reader.h"
 
 namespace ambsynth {
@@ -252,6 +253,12 @@ FitSpec ParseFit(const ConfigNode& node, const std::string& study_file) {
   const std::string rel = ScalarString(dn, "data");
   const std::filesystem::path base = std::filesystem::path(study_file).parent_path();
   f.data_file = std::filesystem::path(rel).is_absolute() ? rel : (base / rel).string();
+  try {
+    CheckInputFile(f.data_file, kMaxConfigFileBytes);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(dn.mark(), fmt::format("fit: cannot use the data file ({})", e.what()),
+                     "data", rel);
+  }
   std::ifstream in(f.data_file);
   if (!in) throw InputError(dn.mark(), "fit: cannot read the data file", "data", rel);
   std::string line;

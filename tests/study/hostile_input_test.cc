@@ -18,9 +18,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "ambsynth/rotor/matrix_import.h"
 #include "ambsynth/study/config_tree.h"
 #include "ambsynth/study/sweep_config.h"
 #include "testutil/testutil.h"
@@ -125,6 +128,12 @@ std::vector<Hostile> Cases() {
                    "    - {name: ka, path: model.springs.brgA.k, from: 1e5, to: 1e7}\n"
                    "  objective: {metric: modal.first_frequency_hz}\n",
                83, "2e+12 evaluations (1 stage(s) x 1000 start(s) x 2000000000)"});
+  // A device as fit data would be read without end (a FIFO would block).
+  c.push_back({"FitDataIsADevice",
+               Base() + "fit:\n  data: /dev/zero\n  variables:\n"
+                        "    - {name: ka, path: model.springs.brgA.k, from: 1e5, to: 1e7, start: "
+                        "1e6}\n",
+               83, "not a regular file"});
   std::string grid = Base() + "sweep:\n  method: grid\n  variables:\n";
   int var = 0;
   for (const char* s : {"brgA.k", "brgB.k", "mount.k", "brgA.c"})
@@ -200,6 +209,26 @@ TEST(HostileInputMessages, EvaluationIdOutOfRange) {
                                          " --format json");
   EXPECT_EQ(o.exit_code, 2) << o.err;
   EXPECT_NE(o.err.find("evaluation id 99999999999 is out of range"), std::string::npos) << o.err;
+}
+
+// Matrix Market headers that once allocated petabytes or overflowed: refused
+// before anything is reserved.
+TEST(HostileInputLimits, MatrixMarketHeadersAreBounded) {
+  TempDir dir;
+  const std::string big =
+      dir.Write("big.mtx", "%%MatrixMarket matrix coordinate real general\n2 2 99999999999999\n");
+  const std::string arr =
+      dir.Write("arr.mtx", "%%MatrixMarket matrix array real general\n4294967296 4294967296\n");
+  for (const auto& [file, what] : {std::pair<std::string, std::string>{big, "bad entry count"},
+                                   {arr, "bad matrix size"}}) {
+    try {
+      ReadMatrixMarket(file);
+      ADD_FAILURE() << file << " was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(file + ":2: " + what), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(ReadMatrixMarket("/dev/zero"), std::invalid_argument);
 }
 
 // The limits themselves, in process: a bomb just below the node limit loads

@@ -6,6 +6,7 @@
 // PID is gone) from a live one's work in progress.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace ambsynth {
@@ -41,5 +42,12 @@ std::string NormaliseOutDir(const std::string& out);
 /// Whether `dir` is the current working directory or one of its parents
 /// (lexically, after making it absolute): never a result directory.
 bool ContainsCurrentDirectory(const std::string& dir);
+
+/// Throws std::invalid_argument ("PATH: not a regular file ...", "PATH: N
+/// bytes, more than ...") unless `path` is a regular file of at most
+/// `max_bytes`: an input file named by a study (fit data, imported matrices)
+/// must not be a device, a FIFO or a directory, which would otherwise be read
+/// without end or block.
+void CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 }  // namespace ambsynth
