@@ -68,25 +68,8 @@ std::vector<BearingCase> Cases() {
 }
 
 std::string Mutate(const BearingCase& c) {
-  std::string text = ReadText(SourcePath("tests/study/data/bad_bearing_base.yaml"));
-  std::istringstream in(text);
-  std::string line, out;
-  int n = 0;
-  bool done = false;
-  while (std::getline(in, line)) {
-    ++n;
-    if (n == c.line) {
-      const size_t at = line.find(c.old_text);
-      EXPECT_NE(at, std::string::npos) << "base line " << n << " is '" << line << "'";
-      if (at != std::string::npos) {
-        line.replace(at, c.old_text.size(), c.new_text);
-        done = true;
-      }
-    }
-    out += line + "\n";
-  }
-  EXPECT_TRUE(done);
-  return out;
+  return ::ambsynth::testing::MutateLine("tests/study/data/bad_bearing_base.yaml", c.line,
+                                         c.old_text, c.new_text);
 }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }

@@ -57,24 +57,8 @@ struct Hostile {
 
 // The base study with `old_text` on line `line` replaced by `new_text`.
 std::string Mutate(int line, const std::string& old_text, const std::string& new_text) {
-  std::istringstream in(ReadText(SourcePath("tests/study/data/bad_input_base.yaml")));
-  std::string l, out;
-  int n = 0;
-  bool done = false;
-  while (std::getline(in, l)) {
-    ++n;
-    if (n == line) {
-      const size_t at = l.find(old_text);
-      EXPECT_NE(at, std::string::npos) << "base line " << n << " is '" << l << "'";
-      if (at != std::string::npos) {
-        l.replace(at, old_text.size(), new_text);
-        done = true;
-      }
-    }
-    out += l + "\n";
-  }
-  EXPECT_TRUE(done) << old_text;
-  return out;
+  return ::ambsynth::testing::MutateLine("tests/study/data/bad_input_base.yaml", line, old_text,
+                                         new_text);
 }
 
 std::string Base() { return ReadText(SourcePath("tests/study/data/bad_input_base.yaml")); }

@@ -57,6 +57,28 @@ CliResult RunCli(const std::string& args) {
   return ::testing::AssertionFailure() << "max difference " << diff << " > " << tol * scale;
 }
 
+std::string MutateLine(const std::string& rel, int line, const std::string& old_text,
+                       const std::string& new_text) {
+  std::istringstream in(ReadText(SourcePath(rel)));
+  std::string l, out;
+  int n = 0;
+  bool done = false;
+  while (std::getline(in, l)) {
+    ++n;
+    if (n == line) {
+      const size_t at = l.find(old_text);
+      EXPECT_NE(at, std::string::npos) << rel << " line " << n << " is '" << l << "'";
+      if (at != std::string::npos) {
+        l.replace(at, old_text.size(), new_text);
+        done = true;
+      }
+    }
+    out += l + "\n";
+  }
+  EXPECT_TRUE(done) << rel << ": no line " << line << " holding '" << old_text << "'";
+  return out;
+}
+
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

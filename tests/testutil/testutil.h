@@ -15,6 +15,13 @@ std::string SourcePath(const std::string& rel);
 /// The whole text of a file ("" if it cannot be read).
 std::string ReadText(const std::string& path);
 
+/// The text of the source file `rel` (SourcePath) with `old_text` on line
+/// `line` (1-based) replaced by `new_text`: the bad-input tables' one-place
+/// mutation of a valid base file. A test failure when that line does not hold
+/// `old_text` (so a drifting base fails loudly).
+std::string MutateLine(const std::string& rel, int line, const std::string& old_text,
+                       const std::string& new_text);
+
 /// The rows of a plain CSV file (no quoting) as cells, header row included.
 std::vector<std::vector<std::string>> ReadCsvCells(const std::string& path);
 
