@@ -68,6 +68,7 @@ file(GLOB_RECURSE AMBSYNTH_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/system/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/study/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/analyses/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/report/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/engine/*.cc)
 # Version header: project version and the git revision at configure time.
@@ -104,8 +105,17 @@ ambsynth_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/src/report/js/report.js kReportJ
                     AMBSYNTH_REPORT_JS_CC)
 ambsynth_embed_text(${CMAKE_CURRENT_SOURCE_DIR}/src/report/js/compare.js kCompareJs
                     AMBSYNTH_COMPARE_JS_CC)
+# Each analysis module's figure script src/analyses/NAME/NAME.js, as the
+# symbol kModuleJs_NAME (study/analysis_module.h ReportScript).
+file(GLOB AMBSYNTH_MODULE_JS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analyses/*/*.js)
+set(AMBSYNTH_MODULE_JS_CC)
+foreach(js ${AMBSYNTH_MODULE_JS})
+  get_filename_component(module ${js} NAME_WE)
+  ambsynth_embed_text(${js} kModuleJs_${module} module_cc)
+  list(APPEND AMBSYNTH_MODULE_JS_CC ${module_cc})
+endforeach()
 add_library(ambsynth_core ${AMBSYNTH_SOURCES} ${AMBSYNTH_PLOTLY_CC} ${AMBSYNTH_REPORT_JS_CC}
-                          ${AMBSYNTH_COMPARE_JS_CC})
+                          ${AMBSYNTH_COMPARE_JS_CC} ${AMBSYNTH_MODULE_JS_CC})
 add_library(ambsynth::core ALIAS ambsynth_core)
 target_include_directories(ambsynth_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

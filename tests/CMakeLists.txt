@@ -31,7 +31,7 @@ set(AMBSYNTH_SLOW_TESTS
 set(AMBSYNTH_CODESIGN_TESTS engine/codesign_test.cc)
 
 # One executable per layer and tier.
-foreach(layer core rotor magnetics control system analysis study report engine)
+foreach(layer core rotor magnetics control system analysis study analyses report engine)
   file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cc)
   set(fast_tests)
   set(slow_tests)

@@ -1,9 +1,9 @@
 #include "ambsynth/engine/sweep.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
-#include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -32,6 +32,8 @@
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
 #include "ambsynth/magnetics/bearing.h"
+#include "ambsynth/report/sweep_output.h"
+#include "ambsynth/study/result_store.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 
@@ -68,130 +70,7 @@ std::string Iso(std::chrono::system_clock::time_point t) {
   return UtcIso(std::chrono::system_clock::to_time_t(t));
 }
 
-std::string Num(double v) { return fmt::format("{:.17g}", v); }
-
-class Store {
- public:
-  explicit Store(const std::string& path) {
-    // sqlite3_open allocates a handle even when it fails, and a damaged file
-    // fails in the first statement: close the handle on every failure here
-    // (the destructor does not run for a constructor that throws).
-    try {
-      if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK)
-        throw std::runtime_error(
-            fmt::format("cannot open the result store {}: {}", path, sqlite3_errmsg(db_)));
-      // Readers (a report, a test, another resume check) may hold the database
-      // for a moment: wait for them instead of failing the insert.
-      sqlite3_busy_timeout(db_, 30000);
-      Exec("PRAGMA journal_mode=WAL");
-      Exec("PRAGMA synchronous=NORMAL");
-      Exec("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)");
-      Exec(
-          "CREATE TABLE IF NOT EXISTS evaluations (run_id TEXT, eval_id INTEGER, params TEXT, "
-          "metrics TEXT, "
-          "status TEXT, message TEXT, started TEXT, finished TEXT, seconds REAL, worker INTEGER, "
-          "details TEXT, PRIMARY KEY (run_id, eval_id))");
-    } catch (...) {
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw;
-    }
-  }
-  ~Store() { sqlite3_close(db_); }
-  Store(const Store&) = delete;
-  Store& operator=(const Store&) = delete;
-
-  void Exec(const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-      std::string m = err ? err : "?";
-      sqlite3_free(err);
-      throw std::runtime_error("result store: " + m);
-    }
-  }
-  std::string Meta(const std::string& key) {
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?", -1, &st, nullptr);
-    sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-    std::string v;
-    if (sqlite3_step(st) == SQLITE_ROW)
-      v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    sqlite3_finalize(st);
-    return v;
-  }
-  void SetMeta(const std::string& key, const std::string& value) {
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", -1, &st,
-                       nullptr);
-    sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 2, value.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_step(st);
-    sqlite3_finalize(st);
-  }
-  std::set<int> Completed(const std::string& run_id) {
-    std::set<int> ids;
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db_, "SELECT eval_id FROM evaluations WHERE run_id = ?", -1, &st, nullptr);
-    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
-    while (sqlite3_step(st) == SQLITE_ROW) ids.insert(sqlite3_column_int(st, 0));
-    sqlite3_finalize(st);
-    return ids;
-  }
-  struct Row {
-    int eval_id;
-    std::string params, metrics, status, message, started, finished;
-    double seconds;
-    int worker;
-    std::string details;
-  };
-  void Insert(const std::string& run_id, const Row& r) {
-    std::lock_guard<std::mutex> lock(mu_);
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(
-        db_,
-        "INSERT OR REPLACE INTO evaluations (run_id, eval_id, params, metrics, status, message, "
-        "started, finished, seconds, worker, details) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        -1, &st, nullptr);
-    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_int(st, 2, r.eval_id);
-    sqlite3_bind_text(st, 3, r.params.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 4, r.metrics.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 5, r.status.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 6, r.message.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 7, r.started.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_text(st, 8, r.finished.c_str(), -1, SQLITE_TRANSIENT);
-    sqlite3_bind_double(st, 9, r.seconds);
-    sqlite3_bind_int(st, 10, r.worker);
-    sqlite3_bind_text(st, 11, r.details.c_str(), -1, SQLITE_TRANSIENT);
-    const int rc = sqlite3_step(st);
-    sqlite3_finalize(st);
-    if (rc != SQLITE_DONE)
-      throw std::runtime_error(std::string("result store: ") + sqlite3_errmsg(db_));
-  }
-  std::vector<Row> Rows(const std::string& run_id) {
-    std::vector<Row> rows;
-    sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(
-        db_,
-        "SELECT eval_id, params, metrics, status, message, started, finished, seconds, worker, "
-        "details FROM evaluations WHERE run_id = ? ORDER BY eval_id",
-        -1, &st, nullptr);
-    sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
-    auto text = [&](int c) {
-      const unsigned char* t = sqlite3_column_text(st, c);
-      return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
-    };
-    while (sqlite3_step(st) == SQLITE_ROW)
-      rows.push_back({sqlite3_column_int(st, 0), text(1), text(2), text(3), text(4), text(5),
-                      text(6), sqlite3_column_double(st, 7), sqlite3_column_int(st, 8), text(9)});
-    sqlite3_finalize(st);
-    return rows;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-  std::mutex mu_;
-};
+std::string Num(double v) { return SweepNumber(v); }
 
 // Per-speed stability (for stability_map.csv) and, for one-variable sweeps,
 // the closed-loop eigenvalues in the band (root_locus.csv).
@@ -218,85 +97,13 @@ nlohmann::json Details(const RunResults& res, bool eigenvalues) {
   return d;
 }
 
-// evaluations.csv, stability_map.csv, root_locus.csv from the store (complete or not).
-std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
-                                    const std::vector<SweepVariable>& variables,
-                                    const std::string& dir) {
-  // Tables from the store (complete or not): evaluations.csv, summary.json.
+// The store's rows of the run, with evaluations.csv, stability_map.csv and
+// root_locus.csv written from them (complete or not).
+std::vector<StoredEvaluation> WriteTables(const ResultStore& store, const std::string& run_id,
+                                          const std::vector<SweepVariable>& variables,
+                                          const std::string& dir) {
   auto rows = store.Rows(run_id);
-  std::set<std::string> metric_names;
-  std::vector<nlohmann::json> metrics;
-  for (const auto& r : rows) {
-    metrics.push_back(nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics));
-    for (const auto& [k, v] : metrics.back().items()) metric_names.insert(k);
-  }
-  const fs::path csv_tmp = TemporaryName((fs::path(dir) / "evaluations.csv").string(), "tmp");
-  {
-    std::ofstream f(csv_tmp);
-    f << "eval_id,status";
-    for (const auto& v : variables) f << "," << v.name;
-    for (const auto& m : metric_names) f << "," << m;
-    f << ",message,seconds\n";
-    for (size_t i = 0; i < rows.size(); ++i) {
-      const auto p = nlohmann::json::parse(rows[i].params);
-      f << rows[i].eval_id << "," << rows[i].status;
-      for (const auto& v : variables) f << "," << Num(p.value(v.name, 0.0));
-      for (const auto& m : metric_names) {
-        f << ",";
-        if (metrics[i].contains(m) && !metrics[i][m].is_null())
-          f << Num(metrics[i][m].get<double>());
-      }
-      std::string msg = rows[i].message;
-      for (char& c : msg)
-        if (c == '"') c = '\'';
-      f << ",\"" << msg << "\"," << Num(rows[i].seconds) << "\n";
-    }
-  }
-  fs::rename(csv_tmp, fs::path(dir) / "evaluations.csv");
-  // stability_map.csv (any sweep with a closed loop) and root_locus.csv (one variable).
-  bool any_stability = false, any_eigs = false;
-  std::vector<nlohmann::json> details;
-  for (const auto& r : rows) {
-    details.push_back(r.details.empty() ? nlohmann::json::object()
-                                        : nlohmann::json::parse(r.details));
-    any_stability |= details.back().contains("stability");
-    any_eigs |= details.back().contains("eigenvalues");
-  }
-  if (any_stability) {
-    const fs::path tmp = TemporaryName((fs::path(dir) / "stability_map.csv").string(), "tmp");
-    {
-      std::ofstream f(tmp);
-      for (const auto& v : variables) f << v.name << ",";
-      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable\n";
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (!details[i].contains("stability")) continue;
-        const auto p = nlohmann::json::parse(rows[i].params);
-        for (const auto& s : details[i]["stability"]) {
-          for (const auto& v : variables) f << Num(p.value(v.name, 0.0)) << ",";
-          f << Num(s[0].get<double>()) << "," << Num(s[1].get<double>()) << ","
-            << Num(s[2].get<double>()) << "," << (s[3].get<int>() ? "true" : "false") << "\n";
-        }
-      }
-    }
-    fs::rename(tmp, fs::path(dir) / "stability_map.csv");
-  }
-  if (any_eigs) {
-    const fs::path tmp = TemporaryName((fs::path(dir) / "root_locus.csv").string(), "tmp");
-    {
-      std::ofstream f(tmp);
-      f << "param,value,speed_rpm,real_per_s,imag_rad_per_s,mode\n";
-      const std::string name = variables.front().name;
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (!details[i].contains("eigenvalues")) continue;
-        const auto p = nlohmann::json::parse(rows[i].params);
-        for (const auto& e : details[i]["eigenvalues"])
-          f << name << "," << Num(p.value(name, 0.0)) << "," << Num(e[0].get<double>()) << ","
-            << Num(e[1].get<double>()) << "," << Num(e[2].get<double>()) << "," << e[3].get<int>()
-            << "\n";
-      }
-    }
-    fs::rename(tmp, fs::path(dir) / "root_locus.csv");
-  }
+  WriteSweepTables(rows, variables, dir);
   return rows;
 }
 
@@ -306,7 +113,7 @@ std::vector<Store::Row> WriteTables(Store& store, const std::string& run_id,
 std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string& study_file,
                                        const std::vector<SweepVariable>& vars,
                                        const std::vector<double>& x, bool eigenvalues,
-                                       AnalysisCache* cache, Store::Row* row) {
+                                       AnalysisCache* cache, StoredEvaluation* row) {
   const auto t0 = std::chrono::system_clock::now();
   const auto s0 = std::chrono::steady_clock::now();
   nlohmann::json params = nlohmann::json::object();
@@ -328,15 +135,15 @@ std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string
       mj[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
     row->metrics = mj.dump();
     row->details = Details(res, eigenvalues).dump();
-    row->status = "ok";
+    row->status = EvaluationStatus::kOk;
   } catch (const InputError& e) {
     row->metrics = "{}";
-    row->status = "failed";
+    row->status = EvaluationStatus::kFailed;
     row->message = e.message();
     metrics.clear();
   } catch (const std::exception& e) {
     row->metrics = "{}";
-    row->status = "failed";
+    row->status = EvaluationStatus::kFailed;
     row->message = e.what();
     metrics.clear();
   }
@@ -424,8 +231,9 @@ class RunDirectory {
     if (existed && resume && !fs::is_empty(d, ec)) {
       const fs::path db = d / "store.sqlite";
       if (!fs::exists(db, ec))
-        Refuse("holds no sweep, optimisation or fit store (store.sqlite): not a run directory "
-               "to resume");
+        Refuse(
+            "holds no sweep, optimisation or fit store (store.sqlite): not a run directory "
+            "to resume");
       if (!fs::is_regular_file(db, ec)) Refuse("store.sqlite is not a file");
     }
     if (!existed && resume)
@@ -443,7 +251,7 @@ class RunDirectory {
       std::ofstream(d / kRunMarker) << R"({"kind": "sweep"})" << '\n';
     }
     try {
-      store_ = std::make_unique<Store>((d / "store.sqlite").string());
+      store_ = std::make_unique<ResultStore>((d / "store.sqlite").string());
       store_->Meta("run_id");  // a damaged file fails here
     } catch (const std::exception& e) {
       Refuse(fmt::format("the result store store.sqlite cannot be used ({}); nothing was changed",
@@ -465,9 +273,10 @@ class RunDirectory {
                          store_->Meta("study"), study));
     const std::string stored_text = store_->Meta("study_tree");
     if (stored_text.empty()) {
-      spdlog::warn("--resume: the store in {} predates study fingerprints; the study cannot be "
-                   "checked against it (it is recorded now)",
-                   dir_);
+      spdlog::warn(
+          "--resume: the store in {} predates study fingerprints; the study cannot be "
+          "checked against it (it is recorded now)",
+          dir_);
       store_->SetMeta("study_tree", tree.dump());
       return;
     }
@@ -480,15 +289,17 @@ class RunDirectory {
         changes.push_back(fmt::format("{}: stored {}, now {}", k, Quoted(v), Quoted(tree[k])));
     }
     for (const auto& [k, v] : tree.items())
-      if (!stored.contains(k)) changes.push_back(fmt::format("{}: not stored, now {}", k, Quoted(v)));
+      if (!stored.contains(k))
+        changes.push_back(fmt::format("{}: not stored, now {}", k, Quoted(v)));
     if (!changes.empty()) {
       std::string list;
       for (size_t i = 0; i < changes.size() && i < 5; ++i) list += "\n  " + changes[i];
       if (changes.size() > 5) list += fmt::format("\n  ... and {} more", changes.size() - 5);
-      Refuse(fmt::format("--resume: the study differs from the one stored there ({} change{}):{}\n"
-                         "a resume continues the same study (with the same --set); run a changed "
-                         "study in a new directory",
-                         changes.size(), changes.size() > 1 ? "s" : "", list));
+      Refuse(
+          fmt::format("--resume: the study differs from the one stored there ({} change{}):{}\n"
+                      "a resume continues the same study (with the same --set); run a changed "
+                      "study in a new directory",
+                      changes.size(), changes.size() > 1 ? "s" : "", list));
     }
   }
   ~RunDirectory() {
@@ -498,7 +309,7 @@ class RunDirectory {
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
 
-  Store& store() { return *store_; }
+  ResultStore& store() { return *store_; }
   const std::string& run_id() const { return run_id_; }
 
  private:
@@ -520,9 +331,10 @@ class RunDirectory {
       while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
       close(lock_fd_);
       lock_fd_ = -1;
-      Refuse(fmt::format("is in use by another ambsynth process (pid {}); one process runs a run "
-                         "directory at a time",
-                         pid));
+      Refuse(
+          fmt::format("is in use by another ambsynth process (pid {}); one process runs a run "
+                      "directory at a time",
+                      pid));
     }
     const std::string me = std::to_string(static_cast<long>(getpid())) + "\n";
     if (ftruncate(lock_fd_, 0) != 0 || pwrite(lock_fd_, me.data(), me.size(), 0) < 0)
@@ -531,7 +343,7 @@ class RunDirectory {
 
   std::string dir_;
   int lock_fd_ = -1;
-  std::unique_ptr<Store> store_;
+  std::unique_ptr<ResultStore> store_;
   std::string run_id_;
 };
 
@@ -603,31 +415,7 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
   return out;
 }
 
-namespace {
-
-// The identity and provenance keys every sweep, optimisation and fit
-// summary.json starts with.
-nlohmann::json SummaryHeader(const std::string& study, const std::string& run_id,
-                             const std::string& study_file, const std::string& started) {
-  nlohmann::json j;
-  j["study"] = study;
-  j["run_id"] = run_id;
-  j["study_file"] = study_file;
-  const Provenance prov = CurrentProvenance();
-  j["ambsynth_version"] = prov.version;
-  j["ambsynth_revision"] = prov.revision;
-  j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
-  j["started"] = started;
-  j["finished"] = UtcNowIso();
-  return j;
-}
-
-// summary.json, written last and renamed into place (readers never see half).
-void WriteSummary(const std::string& dir, const nlohmann::json& j) {
-  WriteFileAtomically((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void CheckSweep(const ConfigNode& root, const std::string& study_file) {
   CheckVariables(root, study_file, ParseStudy(root, study_file).sweep.variables, 0, "sweep");
@@ -643,7 +431,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const auto candidates = SweepCandidates(spec);
   CheckVariables(root, study_file, spec.variables, 0, "sweep");
   RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
-  Store& store = run_dir.store();
+  ResultStore& store = run_dir.store();
   const std::string run_id = run_dir.run_id();
   const std::set<int> done = store.Completed(run_id);
   SweepSummary sum;
@@ -668,12 +456,12 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
       const size_t k = next.fetch_add(1);
       if (k >= todo.size()) return;
       const int id = todo[k];
-      Store::Row row;
+      StoredEvaluation row;
       row.eval_id = id;
       row.worker = wid;
       Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1,
                cache.get(), &row);
-      ++(row.status == "ok" ? ok : failed);
+      ++(row.ok() ? ok : failed);
       try {
         store.Insert(run_id, row);
       } catch (...) {
@@ -683,7 +471,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
         return;
       }
       ++finished;
-      progress.Done(row.status != "ok");
+      progress.Done(!row.ok());
     }
   };
   std::vector<std::thread> threads;
@@ -699,16 +487,15 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());
 
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
-  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
-  j["sweep"] = {{"method", spec.method},
-                {"evaluations", sum.total},
-                {"stored", rows.size()},
-                {"ok", std::count_if(rows.begin(), rows.end(),
-                                     [](const auto& r) { return r.status == "ok"; })},
-                {"failed", std::count_if(rows.begin(), rows.end(),
-                                         [](const auto& r) { return r.status == "failed"; })},
-                {"complete", rows.size() == candidates.size()}};
-  WriteSummary(dir, j);
+  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
+  j["sweep"] = {
+      {"method", spec.method},
+      {"evaluations", sum.total},
+      {"stored", rows.size()},
+      {"ok", std::count_if(rows.begin(), rows.end(), [](const auto& r) { return r.ok(); })},
+      {"failed", std::count_if(rows.begin(), rows.end(), [](const auto& r) { return !r.ok(); })},
+      {"complete", rows.size() == candidates.size()}};
+  WriteSweepSummary(j, dir);
   return sum;
 }
 
@@ -723,7 +510,7 @@ namespace {
 class SequentialEvaluator {
  public:
   SequentialEvaluator(const ConfigNode& root, const std::string& study_file,
-                      const std::vector<SweepVariable>& vars, Store* store,
+                      const std::vector<SweepVariable>& vars, ResultStore* store,
                       const std::string& run_id, bool use_cache, Progress* progress,
                       SweepSummary* sum)
       : root_(root),
@@ -768,7 +555,7 @@ class SequentialEvaluator {
     memo_m_.clear();
     auto it = stored_.find(id);
     if (it != stored_.end() && it->second.params == key) {  // replay
-      memo_ok_ = it->second.status == "ok";
+      memo_ok_ = it->second.ok();
       const nlohmann::json stored_metrics = nlohmann::json::parse(it->second.metrics);
       for (const auto& [k, v] : stored_metrics.items())
         if (!v.is_null()) memo_m_[k] = v.get<double>();
@@ -781,11 +568,11 @@ class SequentialEvaluator {
         --next_id_;       // its id is the next run's (a resume evaluates it)
         return;
       }
-      Store::Row row;
+      StoredEvaluation row;
       row.eval_id = id;
       row.worker = 0;
       memo_m_ = Evaluate(root_, study_file_, vars_, x, false, cache_.get(), &row);
-      memo_ok_ = row.status == "ok";
+      memo_ok_ = row.ok();
       ++(memo_ok_ ? sum_->ok : sum_->failed);
       store_->Insert(run_id_, row);
       progress_->Done(!memo_ok_);
@@ -796,12 +583,12 @@ class SequentialEvaluator {
   const ConfigNode& root_;
   const std::string& study_file_;
   const std::vector<SweepVariable>& vars_;
-  Store* store_;
+  ResultStore* store_;
   const std::string run_id_;
   std::unique_ptr<AnalysisCache> cache_;
   Progress* progress_;
   SweepSummary* sum_;
-  std::map<int, Store::Row> stored_;
+  std::map<int, StoredEvaluation> stored_;
   std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen_;
   int next_id_ = 0;
   std::vector<double> memo_x_;
@@ -812,26 +599,10 @@ class SequentialEvaluator {
 
 bool StopRequested() { return g_stop.load(); }
 
-// The optimum as --set overrides of the study (one PATH=VALUE per line), so
-// that `ambsynth run STUDY --single --set-file best_overrides.txt` re-runs the
-// design alone (at other resolutions with more --set).
-void WriteBestOverrides(const std::string& dir, const std::vector<SweepVariable>& vars,
-                        const nlohmann::json& params) {
-  const fs::path tmp = TemporaryName((fs::path(dir) / "best_overrides.txt").string(), "tmp");
-  {
-    std::ofstream f(tmp);
-    for (const auto& v : vars)
-      for (const auto& path : v.paths) f << path << "=" << Num(params.value(v.name, 0.0)) << "\n";
-  }
-  fs::rename(tmp, fs::path(dir) / "best_overrides.txt");
-}
-
-double ConstraintValue(const MetricBound& b, const std::map<std::string, double>& m, bool lower) {
-  auto it = m.find(b.metric);
-  if (it == m.end() || !std::isfinite(it->second)) return 1.0;  // missing: violated
-  if (lower) return (b.min - it->second) / std::max(1.0, std::abs(b.min));
-  return (it->second - b.max) / std::max(1.0, std::abs(b.max));
-}
+// best_overrides.txt (report/sweep_output.h) is the optimum as --set
+// overrides of the study, so that `ambsynth run STUDY --single --set-file
+// best_overrides.txt` re-runs the design alone (at other resolutions with more
+// --set).
 
 }  // namespace
 
@@ -845,7 +616,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   const OptimizeSpec& spec = base.optimize;
   CheckVariables(root, study_file, spec.variables, 2, "optimize");
   RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
-  Store& store = run_dir.store();
+  ResultStore& store = run_dir.store();
   const std::string run_id = run_dir.run_id();
   // Stages: one optimisation, or one per epsilon of the Pareto sweep.
   std::vector<double> epsilons;
@@ -861,22 +632,8 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   SequentialEvaluator evaluate(root, study_file, spec.variables, &store, run_id, opt.cache,
                                &progress, &sum);
   bool memo_ok = false;
-  const std::map<std::string, double>* memo = nullptr;
-  // The objective of a metrics map (a metric, or the weighted sum), NaN when missing.
-  const auto objective_of = [&](const std::map<std::string, double>& m) {
-    if (spec.terms.empty()) {
-      auto it = m.find(spec.objective);
-      return it == m.end() ? std::nan("") : it->second;
-    }
-    double f = 0.0;
-    for (const auto& t : spec.terms) {
-      auto it = m.find(t.metric);
-      if (it == m.end()) return std::nan("");
-      f += t.weight * it->second / t.scale;
-    }
-    return f;
-  };
-  std::vector<MetricBound> bounds = spec.constraints;
+  const MetricMap* memo = nullptr;
+  const OptimizationGoal& goal = spec.goal;  // objective and feasibility: study/optimization_goal.h
   OptimizerOptions oo;
   oo.algorithm = spec.algorithm;
   oo.polish = spec.polish;
@@ -884,23 +641,25 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.seed = spec.seed;
   oo.initial_step = spec.initial_step;
   oo.multistart = spec.multistart;
-  oo.constraint_tolerance = 1e-6;
+  oo.constraint_tolerance = kConstraintTolerance;
   openblas_set_num_threads(1);
   spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations{}", base.name,
                spec.algorithm, spec.variables.size(), spec.max_evaluations,
                spec.pareto.enabled
                    ? fmt::format(" for each of {} epsilons of {}", stages, spec.pareto.metric)
                    : "");
+  // The extra bound of a Pareto stage: the metric <= epsilon.
+  const auto epsilon_bound = [&](double eps) {
+    MetricBound b;
+    b.metric = spec.pareto.metric;
+    b.has_max = true;
+    b.max = eps;
+    return std::vector<MetricBound>{b};
+  };
   std::string message;
   for (size_t stage = 0; stage < stages && !sum.interrupted; ++stage) {
-    std::vector<MetricBound> stage_bounds = bounds;
-    if (spec.pareto.enabled) {
-      MetricBound b;
-      b.metric = spec.pareto.metric;
-      b.has_max = true;
-      b.max = epsilons[stage];
-      stage_bounds.push_back(b);
-    }
+    std::vector<MetricBound> stage_bounds = goal.constraints;
+    if (spec.pareto.enabled) stage_bounds.push_back(epsilon_bound(epsilons[stage]).front());
     OptimizationProblem prob;
     for (const auto& v : spec.variables) {
       prob.lower.push_back(v.values[0]);
@@ -909,16 +668,15 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     }
     prob.objective = [&](const std::vector<double>& x) {
       memo = &evaluate(x, &memo_ok);
-      const double f = objective_of(*memo);
-      if (!memo_ok || !std::isfinite(f)) return 1e30;
-      return spec.maximize ? -f : f;
+      const double f = goal.Minimised(*memo);
+      return !memo_ok || !std::isfinite(f) ? 1e30 : f;
     };
     for (const auto& b : stage_bounds)
       for (bool lower : {true, false}) {
         if ((lower && !b.has_min) || (!lower && !b.has_max)) continue;
         prob.constraints.push_back([&, b, lower](const std::vector<double>& x) {
           memo = &evaluate(x, &memo_ok);
-          return memo_ok ? ConstraintValue(b, *memo, lower) : 1.0;
+          return memo_ok ? b.Value(*memo, lower) : 1.0;
         });
       }
     prob.stop_requested = StopRequested;
@@ -930,34 +688,22 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());
-  // Best feasible stored evaluation under `bs` (every stored row counts: the
-  // epsilon-constraint optimum is the best feasible point found by any stage).
+  // Best feasible stored evaluation under the goal and `extra` bounds (every
+  // stored row counts: the epsilon-constraint optimum is the best feasible
+  // point found by any stage).
   struct Parsed {
-    const Store::Row* row;
-    std::map<std::string, double> m;
+    const StoredEvaluation* row;
+    MetricMap m;
   };
   std::vector<Parsed> parsed;
-  for (const auto& r : rows) {
-    if (r.status != "ok") continue;
-    Parsed p{&r, {}};
-    const nlohmann::json rm = nlohmann::json::parse(r.metrics);
-    for (const auto& [k, v] : rm.items())
-      if (!v.is_null()) p.m[k] = v.get<double>();
-    parsed.push_back(std::move(p));
-  }
-  const auto best_under = [&](const std::vector<MetricBound>& bs) -> const Parsed* {
+  for (const auto& r : rows)
+    if (r.ok()) parsed.push_back({&r, MetricsFromJson(nlohmann::json::parse(r.metrics))});
+  const auto best_under = [&](const std::vector<MetricBound>& extra) -> const Parsed* {
     const Parsed* best = nullptr;
     double best_f = std::numeric_limits<double>::infinity();
     for (const auto& p : parsed) {
-      const double f0 = objective_of(p.m);
-      if (!std::isfinite(f0)) continue;
-      bool feasible = true;
-      for (const auto& b : bs) {
-        if (b.has_min && ConstraintValue(b, p.m, true) > 1e-6) feasible = false;
-        if (b.has_max && ConstraintValue(b, p.m, false) > 1e-6) feasible = false;
-      }
-      const double f = spec.maximize ? -f0 : f0;
-      if (feasible && f < best_f) {
+      const double f = goal.Minimised(p.m);
+      if (std::isfinite(f) && f < best_f && goal.Feasible(p.m, extra)) {
         best_f = f;
         best = &p;
       }
@@ -968,84 +714,51 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
     if (!p) return nullptr;
     return {{"eval_id", p->row->eval_id},
             {"parameters", nlohmann::json::parse(p->row->params)},
-            {"objective", objective_of(p->m)},
+            {"objective", goal.Objective(p->m)},
             {"metrics", nlohmann::json::parse(p->row->metrics)}};
   };
-  const Parsed* best = best_under(bounds);
-  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
-  j["optimize"] = {{"algorithm", spec.algorithm},
-                   {"objective", spec.objective},
-                   {"direction", spec.maximize ? "maximize" : "minimize"},
-                   {"evaluations", rows.size()},
-                   {"message", message},
-                   {"complete", !sum.interrupted}};
-  {
-    nlohmann::json cons = nlohmann::json::array();
-    for (const auto& b : spec.constraints) {
-      nlohmann::json c = {{"metric", b.metric}};
-      if (b.has_min) c["min"] = b.min;
-      if (b.has_max) c["max"] = b.max;
-      cons.push_back(c);
-    }
-    j["optimize"]["constraints"] = cons;
-  }
-  if (!spec.terms.empty()) {
-    nlohmann::json terms = nlohmann::json::array();
-    for (const auto& t : spec.terms)
-      terms.push_back({{"metric", t.metric}, {"weight", t.weight}, {"scale", t.scale}});
-    j["optimize"]["terms"] = terms;
-  }
+  const Parsed* best = best_under({});
+  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
+  j["optimize"] = goal.ToJson();
+  j["optimize"]["algorithm"] = spec.algorithm;
+  j["optimize"]["evaluations"] = rows.size();
+  j["optimize"]["message"] = message;
+  j["optimize"]["complete"] = !sum.interrupted;
   j["optimum"] = describe(best);
-  if (best) WriteBestOverrides(dir, spec.variables, nlohmann::json::parse(best->row->params));
+  if (best) WriteBestOverrides(nlohmann::json::parse(best->row->params), spec.variables, dir);
   if (spec.pareto.enabled) {
-    // pareto.csv: per epsilon the best feasible design with metric <= epsilon;
-    // `dominated` marks a point another epsilon's point beats in both metrics.
+    // Per epsilon the best feasible design with metric <= epsilon; `dominated`
+    // marks a point another epsilon's point beats in both metrics.
     std::vector<const Parsed*> front;
-    for (double eps : epsilons) {
-      std::vector<MetricBound> bs = bounds;
-      MetricBound b;
-      b.metric = spec.pareto.metric;
-      b.has_max = true;
-      b.max = eps;
-      bs.push_back(b);
-      front.push_back(best_under(bs));
-    }
-    const fs::path tmp = TemporaryName((fs::path(dir) / "pareto.csv").string(), "tmp");
-    {
-      std::ofstream f(tmp);
-      f << "epsilon,eval_id,objective," << spec.pareto.metric << ",dominated";
-      for (const auto& v : spec.variables) f << "," << v.name;
-      f << "\n";
-      nlohmann::json pj = nlohmann::json::array();
-      for (size_t k = 0; k < front.size(); ++k) {
-        const Parsed* p = front[k];
-        f << Num(epsilons[k]) << ",";
-        if (!p) {
-          f << ",,,";
-          for (size_t v = 0; v < spec.variables.size(); ++v) f << ",";
-          f << "\n";
-          pj.push_back({{"epsilon", epsilons[k]}, {"design", nullptr}});
-          continue;
-        }
-        const double fo = objective_of(p->m), fm = p->m.at(spec.pareto.metric);
-        bool dominated = false;
-        for (const Parsed* q : front) {
-          if (!q || q == p) continue;
-          const double go = objective_of(q->m), gm = q->m.at(spec.pareto.metric);
-          const bool better_o = spec.maximize ? go >= fo : go <= fo;
-          if (better_o && gm <= fm && ((spec.maximize ? go > fo : go < fo) || gm < fm))
-            dominated = true;
-        }
-        f << p->row->eval_id << "," << Num(fo) << "," << Num(fm) << ","
-          << (dominated ? "true" : "false");
-        const nlohmann::json params = nlohmann::json::parse(p->row->params);
-        for (const auto& v : spec.variables) f << "," << Num(params.value(v.name, 0.0));
-        f << "\n";
-        pj.push_back({{"epsilon", epsilons[k]}, {"design", describe(p)}, {"dominated", dominated}});
+    for (double eps : epsilons) front.push_back(best_under(epsilon_bound(eps)));
+    std::vector<ParetoPoint> points;
+    nlohmann::json pj = nlohmann::json::array();
+    for (size_t k = 0; k < front.size(); ++k) {
+      const Parsed* p = front[k];
+      ParetoPoint pt;
+      pt.epsilon = epsilons[k];
+      if (!p) {
+        points.push_back(pt);
+        pj.push_back({{"epsilon", epsilons[k]}, {"design", nullptr}});
+        continue;
       }
-      j["pareto"] = {{"metric", spec.pareto.metric}, {"points", pj}};
+      const double fo = goal.Objective(p->m), fm = p->m.at(spec.pareto.metric);
+      for (const Parsed* q : front) {
+        if (!q || q == p) continue;
+        const double go = goal.Objective(q->m), gm = q->m.at(spec.pareto.metric);
+        const bool better_o = goal.maximize ? go >= fo : go <= fo;
+        if (better_o && gm <= fm && ((goal.maximize ? go > fo : go < fo) || gm < fm))
+          pt.dominated = true;
+      }
+      pt.row = p->row;
+      pt.objective = fo;
+      pt.metric = fm;
+      points.push_back(pt);
+      pj.push_back(
+          {{"epsilon", epsilons[k]}, {"design", describe(p)}, {"dominated", pt.dominated}});
     }
-    fs::rename(tmp, fs::path(dir) / "pareto.csv");
+    j["pareto"] = {{"metric", spec.pareto.metric}, {"points", pj}};
+    WriteParetoCsv(points, spec.pareto.metric, spec.variables, dir);
   }
   // Acceptance (nightly jobs): exit code 1 from the CLI when it fails.
   if (spec.acceptance.feasible || spec.acceptance.has_objective_bound) {
@@ -1056,17 +769,17 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
       if (!best)
         failures.push_back(
             fmt::format("no feasible design to compare with the objective bound {}", Num(bound)));
-      else if (spec.maximize ? !(objective_of(best->m) >= bound)
-                             : !(objective_of(best->m) <= bound))
+      else if (goal.maximize ? !(goal.Objective(best->m) >= bound)
+                             : !(goal.Objective(best->m) <= bound))
         failures.push_back(fmt::format("the best feasible objective {} is not {} {}",
-                                       Num(objective_of(best->m)),
-                                       spec.maximize ? ">=" : "<=", Num(bound)));
+                                       Num(goal.Objective(best->m)),
+                                       goal.maximize ? ">=" : "<=", Num(bound)));
     }
     sum.acceptance_failed = !failures.empty();
     sum.acceptance_message = fmt::format("{}", fmt::join(failures, "; "));
     j["acceptance"] = {{"passed", failures.empty()}, {"failures", failures}};
   }
-  WriteSummary(dir, j);
+  WriteSweepSummary(j, dir);
   return sum;
 }
 
@@ -1079,7 +792,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   const FitSpec& spec = base.fit;
   CheckVariables(root, study_file, spec.variables, 2, "fit");
   RunDirectory run_dir(dir, opt.resume, root, base.name, study_file);
-  Store& store = run_dir.store();
+  ResultStore& store = run_dir.store();
   const std::string run_id = run_dir.run_id();
   SweepSummary sum;
   // Each iteration evaluates the model at the point and 2 per variable
@@ -1122,7 +835,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());
-  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
+  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
   nlohmann::json fj = {
       {"data_file", spec.data_file}, {"evaluations", rows.size()}, {"complete", !sum.interrupted}};
   if (!sum.interrupted) {
@@ -1152,10 +865,10 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
     fj["converged"] = fr.converged;
     fj["message"] = fr.message;
     fj["huber"] = spec.huber;
-    WriteBestOverrides(dir, spec.variables, params);
+    WriteBestOverrides(params, spec.variables, dir);
   }
   j["fit"] = fj;
-  WriteSummary(dir, j);
+  WriteSweepSummary(j, dir);
   return sum;
 }
 

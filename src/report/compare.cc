@@ -75,10 +75,10 @@ Candidate Load(const std::string& spec) {
       const std::string id = spec.substr(colon + 1);
       // Digits only (checked above); more than 9 cannot be an evaluation id.
       if (id.size() > 9)
-        throw InputError(SourceMark{"<command line>", 0, 0},
-                         fmt::format("evaluation id {} is out of range (evaluations.csv eval_id)",
-                                     id),
-                         "RUN:EVAL_ID", spec);
+        throw InputError(
+            SourceMark{"<command line>", 0, 0},
+            fmt::format("evaluation id {} is out of range (evaluations.csv eval_id)", id),
+            "RUN:EVAL_ID", spec);
       c.eval_id = std::stoi(id);
     }
   }
@@ -116,9 +116,12 @@ Candidate Load(const std::string& spec) {
     for (const auto& v : vars)
       c.parameters[v] = it->params.contains(v) ? it->params[v] : json(nullptr);
     c.metrics = it->metrics;
-    if (it->status != "ok") c.violations.push_back("evaluation failed: " + it->message);
-    if (const auto cons = rundir::ReadConstraints(s)) {
-      const auto v = rundir::Violations(*cons, it->metrics);
+    if (it->status != EvaluationStatus::kOk)
+      c.violations.push_back("evaluation failed: " + it->message);
+    bool constraints_known = false;
+    const auto goal = rundir::ReadGoal(s, &constraints_known);
+    if (goal && constraints_known) {
+      const auto v = goal->Violations(MetricsFromJson(it->metrics));
       c.violations.insert(c.violations.end(), v.begin(), v.end());
     }
     return c;
@@ -233,7 +236,6 @@ std::string ToCsv(const std::vector<Candidate>& cs) {
 }
 
 // ---- HTML ------------------------------------------------------------------------------
-
 
 // Per-speed (or per-frequency) maximum over the axes of column `value`.
 json Envelope(const CsvTable& t, const std::string& key, const std::string& value,
@@ -395,8 +397,7 @@ std::string ToHtml(const std::vector<Candidate>& cs) {
     }
   if (!any) b += "<p class=\"note\">No candidate has curves (sweep evaluations only).</p>\n";
   b += "</section>\n";
-  return HtmlPage("ambsynth comparison", b, data.dump(),
-                  CompareScript() + ReportScript());
+  return HtmlPage("ambsynth comparison", b, data.dump(), CompareScript() + ReportScript());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include "ambsynth/core/errors.h"
 #include "ambsynth/core/files.h"
+#include "ambsynth/study/analysis_module.h"
 #include "ambsynth/version.h"
 #include "report/report_script.h"
 #include "report/run_dir.h"
@@ -159,6 +160,24 @@ json Columns(const CsvTable& t, const std::vector<std::string>& names,
 
 struct Section {
   std::string id, title, html;
+};
+
+// What an analysis module's report section reads (study/analysis_module.h).
+class ModuleReportContext final : public ReportContext {
+ public:
+  ModuleReportContext(const std::string& dir, const json& summary) : dir_(dir), summary_(summary) {}
+  bool Has(const std::string& file) const override { return rundir::Has(dir_, file); }
+  json Columns(const std::string& file, const std::vector<std::string>& columns) const override {
+    return ::ambsynth::Columns(rundir::ReadCsv(dir_, file), columns);
+  }
+  const json& summary() const override { return summary_; }
+  std::string Plot(const std::string& id) const override {
+    return fmt::format("<div class=\"plot\" id=\"{}\"></div>\n", id);
+  }
+
+ private:
+  std::string dir_;
+  const json& summary_;
 };
 
 // ---- Model summary (summary.json) --------------------------------------------
@@ -423,47 +442,38 @@ json SweepData(const std::string& dir, const json& s, std::string* table_html) {
   json d = json::object();
   d["variables"] = vars;
   const bool optimize = s.contains("optimize");
-  std::optional<std::vector<rundir::Constraint>> cons;
-  if (optimize) cons = rundir::ReadConstraints(s);
-  // The objective (optimize) or a primary metric (sweep).
-  std::string primary;
-  json terms;
-  if (optimize) {
-    primary = s["optimize"].value("objective", std::string());
-    if (s["optimize"].contains("terms")) terms = s["optimize"]["terms"];
-  } else {
-    std::set<std::string> names;
-    for (const auto& e : evals)
-      for (const auto& [k, v] : e.metrics.items()) names.insert(k);
-    for (const char* p : kPrimaryPreference)
-      if (names.count(p)) {
-        primary = p;
-        break;
-      }
-    if (primary.empty() && !names.empty()) primary = *names.begin();
-  }
-  const auto objective_of = [&](const json& m) {
-    if (terms.is_array() && !terms.empty()) {
-      double f = 0;
-      for (const auto& t : terms) {
-        const double v = Get(m, t.value("metric", std::string()));
-        if (!std::isfinite(v)) return std::nan("");
-        f += Get(t, "weight") * v / Get(t, "scale");
-      }
-      return f;
+  // The objective and feasibility of an optimisation as the engine recorded
+  // them (study/optimization_goal.h); for a sweep, a primary metric.
+  bool constraints_known = false;
+  std::optional<OptimizationGoal> goal;
+  if (optimize) goal = rundir::ReadGoal(s, &constraints_known);
+  if (!goal) {
+    goal.emplace();
+    if (optimize) {
+      goal->objective = s["optimize"].value("objective", std::string());
+    } else {
+      std::set<std::string> names;
+      for (const auto& e : evals)
+        for (const auto& [k, v] : e.metrics.items()) names.insert(k);
+      for (const char* p : kPrimaryPreference)
+        if (names.count(p)) {
+          goal->objective = p;
+          break;
+        }
+      if (goal->objective.empty() && !names.empty()) goal->objective = *names.begin();
     }
-    return m.contains(primary) && m[primary].is_number() ? m[primary].get<double>() : std::nan("");
-  };
+  }
+  const auto objective_of = [&](const json& m) { return goal->Objective(MetricsFromJson(m)); };
   json ids = json::array(), cls = json::array(), obj = json::array(), msg = json::array();
   json params = json::object();
   for (const auto& v : vars) params[v] = json::array();
   for (const auto& e : evals) {
     ids.push_back(e.eval_id);
     std::string c;
-    if (e.status != "ok") {
+    if (e.status != EvaluationStatus::kOk) {
       c = "failed";
-    } else if (cons) {
-      c = rundir::Violations(*cons, e.metrics).empty() ? "feasible" : "infeasible";
+    } else if (constraints_known) {
+      c = goal->Feasible(MetricsFromJson(e.metrics)) ? "feasible" : "infeasible";
     } else if (e.metrics.contains("stability.stable") &&
                e.metrics["stability.stable"].is_number()) {
       c = e.metrics["stability.stable"].get<double>() == 1.0 ? "ok, stable" : "ok, unstable";
@@ -480,11 +490,9 @@ json SweepData(const std::string& dir, const json& s, std::string* table_html) {
   d["objective"] = obj;
   d["message"] = msg;
   d["params"] = params;
-  d["objective_name"] = primary.empty()
-                            ? std::string("objective")
-                            : (terms.is_array() && !terms.empty() ? "weighted sum" : primary);
+  d["objective_name"] = goal->objective.empty() ? std::string("objective") : goal->ObjectiveName();
   d["optimize"] = optimize;
-  d["maximize"] = optimize && s["optimize"].value("direction", std::string()) == "maximize";
+  d["maximize"] = optimize && goal->maximize;
   if (Has(dir, "pareto.csv")) {
     const CsvTable t = rundir::ReadCsv(dir, "pareto.csv");
     json p = Columns(t, t.header);
@@ -514,16 +522,16 @@ json SweepData(const std::string& dir, const json& s, std::string* table_html) {
     h += Row("optimiser message", JsonText(o.value("message", json())), false);
     h += Row("complete", JsonText(o.value("complete", json())), false);
     std::string cs;
-    if (cons) {
-      for (const auto& c : *cons)
+    if (constraints_known) {
+      for (const auto& c : goal->constraints)
         cs += (cs.empty() ? "" : "; ") + HtmlEscape(c.metric) +
               (c.has_min ? " &ge; " + Fmt(c.min) : "") + (c.has_max ? " &le; " + Fmt(c.max) : "");
       if (cs.empty()) cs = "none";
     } else {
-      cs = "study file " + HtmlEscape(s.value("study_file", std::string("?"))) +
-           " not readable from here: points are coloured by status only";
+      cs = "not recorded in summary.json (a run directory of an older version): points are "
+           "coloured by status only";
     }
-    h += Row("constraints (from the study file)", cs, false);
+    h += Row("constraints", cs, false);
     if (s.contains("acceptance"))
       h += Row("acceptance",
                s["acceptance"].value("passed", false)
@@ -885,9 +893,9 @@ std::string BuildRunReportHtml(const std::string& dir) {
          "0.3 / 0.4 / 0.5 (the zone column of the table, as configured, is in the hover).</p>\n" +
              plot("plot-displacement")});
   }
-  if (Has(dir, "modes.csv") || Has(dir, "ucs_map.csv")) {
+  if (Has(dir, "modes.csv")) {
     std::string h;
-    if (Has(dir, "modes.csv")) {
+    {
       const CsvTable t = rundir::ReadCsv(dir, "modes.csv");
       h += "<h3>Modes at the first modal speed</h3>\n<table><tr><th>mode</th><th>speed (rpm)"
            "</th><th>frequency (Hz)</th><th>damping ratio (-)</th><th>whirl</th></tr>\n";
@@ -920,14 +928,13 @@ std::string BuildRunReportHtml(const std::string& dir) {
              plot("plot-mode-shapes");
       }
     }
-    if (Has(dir, "ucs_map.csv")) {
-      data["ucs"] =
-          Columns(rundir::ReadCsv(dir, "ucs_map.csv"), {"stiffness_N_per_m", "order", "speed_rpm"});
-      h += "<h3>Undamped critical speed map</h3>\n<p class=\"note\">Synchronous critical speeds "
-           "with the named bearing springs set to an isotropic stiffness.</p>\n" +
-           plot("plot-ucs");
-    }
     sections.push_back({"sec-modal", "Modes", h});
+  }
+  {  // The analysis modules' sections (study/analysis_module.h), in registry order.
+    const ModuleReportContext context(dir, s);
+    for (const AnalysisModule* m : AnalysisModules())
+      for (auto& sec : m->Report(context, &data))
+        sections.push_back({std::move(sec.id), std::move(sec.title), std::move(sec.html)});
   }
   if (rundir::IsSweep(dir)) {
     std::string tables;

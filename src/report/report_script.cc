@@ -2,6 +2,8 @@
 
 #include <cstddef>
 
+#include "ambsynth/study/analysis_module.h"
+
 namespace ambsynth {
 
 namespace embedded {
@@ -22,7 +24,11 @@ std::string Join(const char* const* chunks, std::size_t count) {
 }  // namespace
 
 const std::string& ReportScript() {
-  static const std::string js = Join(embedded::kReportJs_chunks, embedded::kReportJs_count);
+  static const std::string js = [] {
+    std::string s;
+    for (const AnalysisModule* m : AnalysisModules()) s += m->ReportScript() + "\n";
+    return s + Join(embedded::kReportJs_chunks, embedded::kReportJs_count);
+  }();
   return js;
 }
 

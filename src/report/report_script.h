@@ -9,7 +9,8 @@
 
 namespace ambsynth {
 
-/// Shared helpers and the report's figure builders (by div id): js/report.js.
+/// Shared helpers and the report's figure builders (by div id): the analysis
+/// modules' scripts (study/analysis_module.h ReportScript), then js/report.js.
 const std::string& ReportScript();
 
 /// The comparison's extra builders, placed before ReportScript(): js/compare.js.

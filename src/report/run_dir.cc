@@ -1,7 +1,6 @@
 #include "report/run_dir.h"
 
 #include <fmt/format.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,8 +11,6 @@
 #include <sstream>
 
 #include "ambsynth/core/errors.h"
-#include "ambsynth/study/config_tree.h"
-#include "ambsynth/study/study_config.h"
 
 namespace ambsynth::rundir {
 
@@ -60,14 +57,6 @@ double ToNumber(const std::string& s) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   return end && *end == '\0' ? v : std::nan("");
-}
-
-double JsonDouble(const nlohmann::json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key)) return std::nan("");
-  const auto& v = j.at(key);
-  if (v.is_boolean()) return v.get<bool>() ? 1.0 : 0.0;
-  if (v.is_number()) return v.get<double>();
-  return std::nan("");
 }
 
 }  // namespace
@@ -140,63 +129,36 @@ bool IsSweep(const std::string& dir) {
 
 namespace {
 
+// The evaluations of the store (study/result_store.h); false when there is
+// none or it cannot be read (then evaluations.csv is read instead).
 bool ReadStore(const std::string& dir, const std::string& run_id, std::vector<Evaluation>* out,
                std::vector<std::string>* variables) {
-  const std::string path = (fs::path(dir) / "store.sqlite").string();
   if (!Has(dir, "store.sqlite")) return false;
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return false;
-  }
-  sqlite3_stmt* st = nullptr;
-  const char* sql =
-      "SELECT eval_id, params, metrics, status, message, started, finished FROM evaluations "
-      "WHERE (?1 = '' OR run_id = ?1) ORDER BY eval_id";
-  bool ok = sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK;
-  if (ok) sqlite3_bind_text(st, 1, run_id.c_str(), -1, SQLITE_TRANSIENT);
-  const auto text = [&](int c) {
-    const unsigned char* p = sqlite3_column_text(st, c);
-    return p ? std::string(reinterpret_cast<const char*>(p)) : std::string();
-  };
-  std::vector<std::string> order;
-  while (ok) {
-    const int rc = sqlite3_step(st);
-    if (rc == SQLITE_DONE) break;
-    if (rc != SQLITE_ROW) {
-      ok = false;
-      break;
-    }
-    Evaluation e;
-    e.eval_id = sqlite3_column_int(st, 0);
-    try {
-      // Parameter order as written (the study's variable order): parse keeping it.
-      const std::string ptext = text(1);
-      e.params = nlohmann::json::parse(ptext.empty() ? "{}" : ptext);
-      const std::string mtext = text(2);
-      e.metrics = nlohmann::json::parse(mtext.empty() ? "{}" : mtext);
-      if (order.empty()) {
-        const auto ordered = nlohmann::ordered_json::parse(ptext.empty() ? "{}" : ptext);
+  try {
+    const ResultStore store((fs::path(dir) / "store.sqlite").string(),
+                            ResultStore::Access::kReadOnly);
+    std::vector<std::string> order;
+    for (const StoredEvaluation& r : store.Rows(run_id)) {
+      Evaluation e;
+      e.eval_id = r.eval_id;
+      e.params = nlohmann::json::parse(r.params.empty() ? "{}" : r.params);
+      e.metrics = nlohmann::json::parse(r.metrics.empty() ? "{}" : r.metrics);
+      if (order.empty()) {  // the study's variable order, as written
+        const auto ordered = nlohmann::ordered_json::parse(r.params.empty() ? "{}" : r.params);
         for (const auto& [k, v] : ordered.items()) order.push_back(k);
       }
-    } catch (const nlohmann::json::exception&) {
-      ok = false;
-      break;
+      e.status = r.status;
+      e.message = r.message;
+      e.started = r.started;
+      e.finished = r.finished;
+      out->push_back(std::move(e));
     }
-    e.status = text(3);
-    e.message = text(4);
-    e.started = text(5);
-    e.finished = text(6);
-    out->push_back(std::move(e));
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  if (!ok) {
+    *variables = order;
+    return true;
+  } catch (const std::exception&) {
     out->clear();
     return false;
   }
-  *variables = order;
-  return true;
 }
 
 }  // namespace
@@ -229,7 +191,11 @@ std::vector<Evaluation> ReadEvaluations(const std::string& dir,
     for (size_t r = 0; r < t.rows.size(); ++r) {
       Evaluation e;
       e.eval_id = static_cast<int>(t.Num(r, id));
-      e.status = t.Str(r, status);
+      const auto st = EvaluationStatusFromString(t.Str(r, status));
+      if (!st)
+        Fail((fs::path(dir) / "evaluations.csv").string(),
+             fmt::format("line {}: status '{}' (expected ok or failed)", r + 2, t.Str(r, status)));
+      e.status = *st;
       e.message = t.Str(r, message);
       for (int c : vcols) e.params[t.header[static_cast<size_t>(c)]] = JNum(t.Num(r, c));
       for (int c : mcols) {
@@ -247,55 +213,15 @@ std::vector<Evaluation> ReadEvaluations(const std::string& dir,
   return evals;
 }
 
-std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& summary) {
-  if (!summary.contains("optimize")) return std::nullopt;
-  // Recorded by the run (engine/sweep.cc): the run directory alone suffices.
-  if (summary["optimize"].contains("constraints") &&
-      summary["optimize"]["constraints"].is_array()) {
-    std::vector<Constraint> out;
-    for (const auto& c : summary["optimize"]["constraints"]) {
-      Constraint k;
-      k.metric = c.value("metric", "");
-      k.has_min = c.contains("min") && c["min"].is_number();
-      k.has_max = c.contains("max") && c["max"].is_number();
-      if (k.has_min) k.min = c["min"].get<double>();
-      if (k.has_max) k.max = c["max"].get<double>();
-      out.push_back(k);
-    }
-    return out;
-  }
-  // Older run directories: from the study file (relative to the directory the
-  // run was started from).
-  if (!summary.contains("study_file") || !summary["study_file"].is_string()) return std::nullopt;
-  const std::string file = summary["study_file"].get<std::string>();
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+std::optional<OptimizationGoal> ReadGoal(const nlohmann::json& summary, bool* constraints_known) {
+  *constraints_known = false;
+  if (!summary.is_object() || !summary.contains("optimize")) return std::nullopt;
   try {
-    const Study st = ParseStudy(LoadConfigFile(file), file);
-    std::vector<Constraint> out;
-    for (const auto& b : st.optimize.constraints)
-      out.push_back(Constraint{b.metric, b.has_min, b.has_max, b.min, b.max});
-    return out;
-  } catch (const std::exception&) {
+    return OptimizationGoal::FromJson(summary["optimize"], constraints_known);
+  } catch (const std::invalid_argument&) {
+    *constraints_known = false;
     return std::nullopt;
   }
-}
-
-std::vector<std::string> Violations(const std::vector<Constraint>& constraints,
-                                    const nlohmann::json& metrics) {
-  std::vector<std::string> out;
-  for (const auto& c : constraints) {
-    const double m = JsonDouble(metrics, c.metric.c_str());
-    if (!std::isfinite(m)) {
-      out.push_back(fmt::format("{} missing", c.metric));
-      continue;
-    }
-    if (c.has_min && (c.min - m) / std::max(1.0, std::abs(c.min)) > 1e-6)
-      out.push_back(fmt::format("{} = {:.6g} < min {:.6g}", c.metric, m, c.min));
-    if (c.has_max && (m - c.max) / std::max(1.0, std::abs(c.max)) > 1e-6)
-      out.push_back(fmt::format("{} = {:.6g} > max {:.6g}", c.metric, m, c.max));
-  }
-  return out;
 }
 
 nlohmann::json RunMetrics(const std::string& dir) { return ReadJson(dir, "metrics.json"); }

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/study/optimization_goal.h"
+#include "ambsynth/study/result_store.h"
+
 namespace ambsynth::rundir {
 
 /// A CSV table as text cells (quoted cells unquoted).
@@ -38,7 +41,7 @@ bool IsSweep(const std::string& dir);
 /// One stored evaluation of a sweep or optimisation.
 struct Evaluation {
   int eval_id = 0;
-  std::string status;             ///< ok | failed
+  EvaluationStatus status = EvaluationStatus::kFailed;
   std::string message;            ///< failure message
   std::string started, finished;  ///< UTC ISO 8601 (store only; empty from the CSV)
   nlohmann::json params = nlohmann::json::object();   ///< variable -> value
@@ -52,24 +55,13 @@ struct Evaluation {
 std::vector<Evaluation> ReadEvaluations(const std::string& dir,
                                         std::vector<std::string>* variables);
 
-/// A metric bound of an optimisation (optimize.constraints of the study).
-struct Constraint {
-  std::string metric;
-  bool has_min = false, has_max = false;
-  double min = 0.0, max = 0.0;
-};
-
-/// The constraints of an optimisation run, from summary.json
-/// `optimize.constraints` (or, in run directories written before it was
-/// recorded, from the study file named by `study_file`, relative to the
-/// directory the run was started from); nullopt when the run is not an
-/// optimisation or they cannot be read.
-std::optional<std::vector<Constraint>> ReadConstraints(const nlohmann::json& summary);
-
-/// The violated constraints of a metrics map ("metric = value > max", or
-/// "metric missing"), with the optimiser's tolerance (1e-6 of max(1, |bound|)).
-std::vector<std::string> Violations(const std::vector<Constraint>& constraints,
-                                    const nlohmann::json& metrics);
+/// The optimisation goal recorded in summary.json `optimize` (objective,
+/// direction, terms, constraints: study/optimization_goal.h, the rules the
+/// engine optimised with); nullopt when the run is not an optimisation or the
+/// record is malformed. `constraints_known` is false for run directories
+/// written before the constraints were recorded: their feasibility is not
+/// known from the run directory (the study file is not read again).
+std::optional<OptimizationGoal> ReadGoal(const nlohmann::json& summary, bool* constraints_known);
 
 /// The metrics of a single run directory (its metrics.json, written by the
 /// run with study/metrics.h: the names sweeps and optimisations store). Each

@@ -202,8 +202,9 @@ void CheckReplaceable(const std::string& dir, const std::string& kind) {
   if (fs::is_symlink(st))
     RefuseOut(dir, "is a symbolic link; give the directory itself or a new name");
   if (!fs::is_directory(st))
-    RefuseOut(dir, "is a file (--out names a directory); nothing was written and the file was "
-                   "not touched");
+    RefuseOut(dir,
+              "is a file (--out names a directory); nothing was written and the file was "
+              "not touched");
   if (fs::is_empty(target, ec)) return;
   const auto marker = ReadMarker(target);
   if (!marker)
@@ -363,10 +364,11 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       WriteCampbellCsv((stage / "campbell.csv").string(), res.campbell, "open");
     if (study.critical_speeds.enabled)
       WriteCriticalSpeedsCsv((stage / "critical_speeds.csv").string(), res.critical_speeds);
-    if (study.ucs.enabled) WriteUcsCsv((stage / "ucs_map.csv").string(), res.ucs.points);
+    // The analysis modules' tables, and their summary keys (merged below).
+    nlohmann::json module_summary = nlohmann::json::object();
+    for (const ModuleResult& r : res.modules)
+      r.module->Write(*r.output, stage.string(), &module_summary);
     if (study.harmonic_response.enabled) WriteHarmonicResponseCsvs(stage.string(), res.harmonic);
-    if (study.frequency_response.enabled)
-      WritePairResponseCsv((stage / "frequency_response.csv").string(), res.pair_responses);
     if (study.closed_loop.enabled) {
       std::vector<std::pair<const CampbellResult*, std::string>> parts;
       if (study.campbell.enabled) parts.emplace_back(&res.campbell, "open");
@@ -388,7 +390,7 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       WriteAxisResponseCsv((stage / "compliance.csv").string(), res.compliance);
     }
 
-    nlohmann::json j;
+    nlohmann::json j = module_summary;
     j["study"] = study.name;
     j["description"] = study.description;
     j["run_id"] = info.run_id;

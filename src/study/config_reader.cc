@@ -194,4 +194,35 @@ void ThrowAtField(const std::invalid_argument& e, const ConfigNode& node, const 
   throw InputError(node.mark(), text, field);
 }
 
+std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
+                              const std::string& what) {
+  std::vector<double> out;
+  if (n.IsSeq()) {
+    for (const auto& item : n.items()) out.push_back(ScalarQuantity(item, key, d));
+  } else if (n.IsScalar()) {
+    out.push_back(ScalarQuantity(n, key, d));
+  } else {
+    MapReader r(n, what + "." + key);
+    const double from = r.Quantity("from", d);
+    const double to = r.Quantity("to", d);
+    const int points = r.Int("points");
+    const std::string scale = r.Choice("scale", {"linear", "log"}, "linear");
+    r.Finish();
+    if (points < 1) r.Fail("points", "must be at least 1");
+    if (points > 100000) r.Fail("points", "is unreasonably large (more than 100000)");
+    if (to < from) r.Fail("to", "must not be below 'from'");
+    if (scale == "log" && from <= 0) r.Fail("from", "must be positive on a log scale");
+    for (int i = 0; i < points; ++i) {
+      const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
+      out.push_back(scale == "log" ? from * std::pow(to / from, t) : from + t * (to - from));
+    }
+  }
+  if (out.empty()) throw InputError(n.mark(), fmt::format("{}: empty list", what), key);
+  for (size_t i = 1; i < out.size(); ++i)
+    if (out[i] < out[i - 1])
+      throw InputError(n.mark(), fmt::format("{}: values must be ascending", what), key,
+                       n.Describe());
+  return out;
+}
+
 }  // namespace ambsynth

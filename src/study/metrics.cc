@@ -137,6 +137,7 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
       m[fmt::format("modal.f{}_hz", k + 1)] = modes[k].freq_hz;
   }
   if (!res.campbell.points.empty()) m["campbell.modes"] = res.campbell.mode_count;
+  for (const ModuleResult& r : res.modules) r.module->AddMetrics(*r.output, &m);
   return m;
 }
 

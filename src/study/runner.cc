@@ -156,7 +156,9 @@ double MaxClosedLoopSpeed(const Study& study) {
   if (study.sensitivity.enabled) top = std::max(top, study.sensitivity.speed);
   for (double w : study.sensitivity.peak_speeds) top = std::max(top, w);
   for (double w : study.harmonic_response.options.speeds) top = std::max(top, w);
-  if (study.frequency_response.enabled) top = std::max(top, study.frequency_response.speed);
+  for (const ModuleAnalysis& m : study.modules)
+    if (m.module->stage() == AnalysisStage::kClosedLoop)
+      top = std::max(top, m.module->TopSpeed(*m.options));
   return top;
 }
 
@@ -296,15 +298,20 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
       out.analyses.push_back("critical_speeds");
     }
   }
-  if (study.ucs.enabled) {
-    out.ucs = UcsMap(model, study.ucs.options);
-    for (const auto& [k, why] : out.ucs.skipped)
-      out.warnings.push_back(
-          fmt::format("ucs_map: no critical speeds at k = {:.4g} N/m: {}", k, why));
-    out.analyses.push_back("ucs_map");
-  }
-  if (study.closed_loop.enabled || study.sensitivity.enabled || study.frequency_response.enabled ||
-      study.harmonic_response.enabled) {
+  const auto run_modules = [&](AnalysisStage stage, const ClosedLoopDefinition* loop) {
+    const AnalysisRunContext context{study, model, cache, loop, &out.warnings};
+    for (const ModuleAnalysis& m : study.modules) {
+      if (m.module->stage() != stage) continue;
+      out.modules.push_back({m.module, m.module->Run(*m.options, context)});
+      out.analyses.emplace_back(m.module->name());
+    }
+  };
+  run_modules(AnalysisStage::kStructure, nullptr);
+  const bool loop_modules = std::any_of(
+      study.modules.begin(), study.modules.end(),
+      [](const ModuleAnalysis& m) { return m.module->stage() == AnalysisStage::kClosedLoop; });
+  if (study.closed_loop.enabled || study.sensitivity.enabled || study.harmonic_response.enabled ||
+      loop_modules) {
     ClosedLoopSetup setup = MakeClosedLoopSetup(study, cache);
     // The eigen-analysis decides the closed-loop verdict and whether the
     // steady-state results (sensitivity, harmonic response) at a speed are
@@ -421,11 +428,7 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
       }
       out.analyses.push_back("harmonic_response");
     }
-    if (study.frequency_response.enabled) {
-      const auto& f = study.frequency_response;
-      out.pair_responses = PairResponses(setup.def, f.speed, f.frequencies, f.pairs);
-      out.analyses.push_back("frequency_response");
-    }
+    run_modules(AnalysisStage::kClosedLoop, &setup.def);
     out.loop_model = std::move(setup.model);
   }
   if (out.max_convergence_change > 1e-2)

@@ -27,38 +27,6 @@ std::string Dir(const SourceMark& m) {
   return d.empty() ? "." : d;
 }
 
-// Grid: list of values or {from, to, points, scale}.
-std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
-                              const std::string& what) {
-  std::vector<double> out;
-  if (n.IsSeq()) {
-    for (const auto& item : n.items()) out.push_back(ScalarQuantity(item, key, d));
-  } else if (n.IsScalar()) {
-    out.push_back(ScalarQuantity(n, key, d));
-  } else {
-    MapReader r(n, what + "." + key);
-    const double from = r.Quantity("from", d);
-    const double to = r.Quantity("to", d);
-    const int points = r.Int("points");
-    const std::string scale = r.Choice("scale", {"linear", "log"}, "linear");
-    r.Finish();
-    if (points < 1) r.Fail("points", "must be at least 1");
-    if (points > 100000) r.Fail("points", "is unreasonably large (more than 100000)");
-    if (to < from) r.Fail("to", "must not be below 'from'");
-    if (scale == "log" && from <= 0) r.Fail("from", "must be positive on a log scale");
-    for (int i = 0; i < points; ++i) {
-      const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
-      out.push_back(scale == "log" ? from * std::pow(to / from, t) : from + t * (to - from));
-    }
-  }
-  if (out.empty()) throw InputError(n.mark(), fmt::format("{}: empty list", what), key);
-  for (size_t i = 1; i < out.size(); ++i)
-    if (out[i] < out[i - 1])
-      throw InputError(n.mark(), fmt::format("{}: values must be ascending", what), key,
-                       n.Describe());
-  return out;
-}
-
 class ModelParser {
  public:
   RotorModelSpec Parse(const ConfigNode& node) {
@@ -591,33 +559,10 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     }
     c.Finish();
   }
-  if (const ConfigNode* n = ar.Node("ucs_map")) {
-    MapReader u(*n, "analyses.ucs_map");
-    st.ucs.enabled = true;
-    const ConfigNode& springs = RequireSeq(u.RequiredNode("springs"), "springs");
-    std::vector<std::string> names;
-    for (const auto& s : st.model.springs) names.push_back(s.name);
-    for (const auto& item : springs.items()) {
-      const std::string s = ScalarString(item, "springs");
-      if (std::find(names.begin(), names.end(), s) == names.end()) {
-        std::string hint = ClosestMatch(s, names);
-        throw InputError(item.mark(),
-                         fmt::format("analyses.ucs_map: no spring of that name{}",
-                                     hint.empty() ? "" : fmt::format("; did you mean '{}'?", hint)),
-                         "springs", s);
-      }
-      st.ucs.options.springs.push_back(s);
-    }
-    if (st.ucs.options.springs.empty())
-      throw InputError(springs.mark(), "analyses.ucs_map: list at least one spring", "springs");
-    st.ucs.options.stiffness =
-        ParseGrid(u.RequiredNode("stiffness"), "stiffness", dim::Stiffness(), "analyses.ucs_map");
-    if (st.ucs.options.stiffness.front() <= 0)
-      u.Fail("stiffness", "stiffness values must be positive");
-    st.ucs.options.critical_speeds = u.Int("critical_speeds", 4);
-    if (st.ucs.options.critical_speeds < 1) u.Fail("critical_speeds", "must be at least 1");
-    u.Finish();
-  }
+  // The analysis modules (study/analysis_module.h), in registry order.
+  for (const AnalysisModule* m : AnalysisModules())
+    if (const ConfigNode* n = ar.Node(std::string(m->name())))
+      st.modules.push_back({m, m->Parse(*n, st)});
   if (const ConfigNode* n = ar.Node("closed_loop")) {
     MapReader c(*n, "analyses.closed_loop");
     st.closed_loop.enabled = true;
@@ -684,7 +629,6 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
     }
     c.Finish();
   }
-  const ConfigNode* fr_node = ar.Node("frequency_response");
   if (const ConfigNode* n = ar.Node("harmonic_response")) {
     MapReader c(*n, "analyses.harmonic_response");
     HarmonicResponseOptions& o = st.harmonic_response.options;
@@ -760,44 +704,11 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                           b.name),
               "harmonic_response");
   }
-  if (fr_node) {
-    MapReader c(*fr_node, "analyses.frequency_response");
-    FrequencyResponseSpec& f = st.frequency_response;
-    f.enabled = true;
-    f.speed = c.NonNegative("speed", dim::Frequency(), 0.0);
-    if (const ConfigNode* g = c.Node("frequencies")) {
-      f.frequencies = ParseGrid(*g, "frequencies", dim::Frequency(), "analyses.frequency_response");
-      if (!(f.frequencies.front() > 0)) c.Fail("frequencies", "frequencies must be positive");
-    } else {
-      for (int i = 0; i < 400; ++i) f.frequencies.push_back(2 * kPi * std::pow(4400.0, i / 399.0));
-    }
-    std::vector<int> force_nodes, output_nodes;
-    DefaultSignalNodes(st.bearings, &force_nodes, &output_nodes);
-    std::vector<std::string> ins, outs;
-    for (const auto& x : ClosedLoopInputs(st.bearings, force_nodes)) ins.push_back(x.name);
-    for (const auto& x : ClosedLoopOutputs(st.bearings, output_nodes)) outs.push_back(x.name);
-    for (const auto& item : RequireSeq(c.RequiredNode("pairs"), "pairs").items()) {
-      MapReader p(item, "frequency_response pair");
-      SignalPair sp{p.String("input"), p.String("output")};
-      p.Finish();
-      auto check = [&](const std::string& key, const std::string& name,
-                       const std::vector<std::string>& list) {
-        if (std::find(list.begin(), list.end(), name) != list.end()) return;
-        const std::string hint = ClosestMatch(name, list);
-        p.Fail(key, fmt::format("no {} of that name{}", key,
-                                hint.empty()
-                                    ? fmt::format(" (e.g. '{}')", list.empty() ? "" : list.front())
-                                    : fmt::format("; did you mean '{}'?", hint)));
-      };
-      check("input", sp.input, ins);
-      check("output", sp.output, outs);
-      f.pairs.push_back(sp);
-    }
-    if (f.pairs.empty()) c.Fail("pairs", "list at least one {input, output} pair");
-    c.Finish();
-  }
-  for (const char* key :
-       {"closed_loop", "sensitivity", "frequency_response", "harmonic_response"}) {
+  std::vector<std::string> loop_analyses = {"closed_loop", "sensitivity", "harmonic_response"};
+  for (const ModuleAnalysis& m : st.modules)
+    if (m.module->stage() == AnalysisStage::kClosedLoop)
+      loop_analyses.emplace_back(m.module->name());
+  for (const std::string& key : loop_analyses) {
     if (an.Find(key) && st.controllers.empty()) {
       const SourceMark* km = an.KeyMark(key);
       throw InputError(km ? *km : an.mark(),
@@ -824,13 +735,13 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                      "analyses.critical_speeds needs analyses.campbell (its speed range)",
                      "critical_speeds");
   }
-  if (!st.modal.enabled && !st.campbell.enabled && !st.ucs.enabled && !st.closed_loop.enabled &&
-      !st.sensitivity.enabled && !st.frequency_response.enabled && !st.harmonic_response.enabled)
-    throw InputError(
-        an.mark(),
-        "analyses: nothing to run (give modal, campbell, ucs_map, closed_loop, sensitivity, "
-        "frequency_response or harmonic_response)",
-        "analyses");
+  if (!st.modal.enabled && !st.campbell.enabled && st.modules.empty() && !st.closed_loop.enabled &&
+      !st.sensitivity.enabled && !st.harmonic_response.enabled) {
+    std::string names = "modal, campbell, closed_loop, sensitivity, harmonic_response";
+    for (const AnalysisModule* m : AnalysisModules()) names += fmt::format(", {}", m->name());
+    throw InputError(an.mark(), fmt::format("analyses: nothing to run (give one of {})", names),
+                     "analyses");
+  }
   r.Finish();
   return st;
 }

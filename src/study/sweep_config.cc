@@ -160,13 +160,13 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   o.variables = ParseBoundedVariables(&r, "optimize variable");
   {
     MapReader ob(r.RequiredNode("objective"), "optimize.objective");
-    o.maximize = ob.Choice("direction", {"minimize", "maximize"}, "minimize") == "maximize";
+    o.goal.maximize = ob.Choice("direction", {"minimize", "maximize"}, "minimize") == "maximize";
     if (ob.Has("metric") == ob.Has("terms"))
       ob.Fail("metric", "give one 'metric' or a weighted sum 'terms' (not both)");
     if (ob.Has("metric")) {
-      o.objective = ob.String("metric");
+      o.goal.objective = ob.String("metric");
     } else {
-      o.objective = "weighted_sum";
+      o.goal.objective = "weighted_sum";
       for (const auto& item : RequireSeq(ob.RequiredNode("terms"), "terms").items()) {
         MapReader tr(item, "objective term");
         ObjectiveTerm t;
@@ -175,9 +175,9 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
         t.scale = tr.Quantity("scale", dim::None(), 1.0);
         if (!(t.scale > 0)) tr.Fail("scale", "must be positive");
         tr.Finish();
-        o.terms.push_back(t);
+        o.goal.terms.push_back(t);
       }
-      if (o.terms.empty()) ob.Fail("terms", "list at least one term");
+      if (o.goal.terms.empty()) ob.Fail("terms", "list at least one term");
     }
     ob.Finish();
   }
@@ -212,7 +212,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   if (const ConfigNode* an = r.Node("acceptance")) {
     MapReader ar(*an, "optimize.acceptance");
     o.acceptance.feasible = ar.Bool("feasible", false);
-    const char* key = o.maximize ? "objective_min" : "objective_max";
+    const char* key = o.goal.maximize ? "objective_min" : "objective_max";
     o.acceptance.has_objective_bound = ar.Has(key);
     o.acceptance.objective_bound = ar.Quantity(key, dim::None(), 0.0);
     ar.Finish();
@@ -229,7 +229,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
       b.min = cr.Quantity("min", dim::None(), 0.0);
       b.max = cr.Quantity("max", dim::None(), 0.0);
       cr.Finish();
-      o.constraints.push_back(b);
+      o.goal.constraints.push_back(b);
     }
   }
   r.Finish();

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "ambsynth/analyses/ucs_map.h"
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/analysis/modal.h"
 #include "ambsynth/core/units.h"
@@ -334,7 +335,9 @@ TEST(Flywheel137, StudyRunsAllAnalyses) {
   EXPECT_EQ(res.campbell.points.size(), 26u);
   // 25 stiffness values x 8 critical speeds, none dropped (grid starts above the
   // static-instability limit k = 875,634.5 / 2 N/m).
-  EXPECT_EQ(res.ucs.points.size(), 25u * 8u);
+  const auto* ucs = dynamic_cast<const UcsMapOutput*>(res.ModuleOutput("ucs_map"));
+  ASSERT_NE(ucs, nullptr);
+  EXPECT_EQ(ucs->ucs.points.size(), 25u * 8u);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 // (from the run recorded in the study header).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -101,7 +102,11 @@ double VoltageAt20k(const std::vector<std::string>& sets,
                     const std::string& study = "studies/flywheel_baseline.yaml") {
   Study st = LoadStudy(SourcePath(study), sets);
   st.sensitivity.enabled = false;
-  st.frequency_response.enabled = false;
+  st.modules.erase(std::remove_if(st.modules.begin(), st.modules.end(),
+                                  [](const ModuleAnalysis& m) {
+                                    return m.module->name() == "frequency_response";
+                                  }),
+                   st.modules.end());
   st.closed_loop.speeds = {RpmToRadPerSec(20000.0)};
   st.harmonic_response.options.speeds = {RpmToRadPerSec(20000.0)};
   const RunResults res = RunAnalyses(st);

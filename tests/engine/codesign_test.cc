@@ -6,7 +6,6 @@
 // same seed gives the same rows. The full study (21 + 41 speeds, 107 modes, 80
 // evaluations) is run by hand; its results are in the study file.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "ambsynth/study/result_store.h"
 #include "testutil/testutil.h"
 
 namespace ambsynth {
@@ -25,18 +25,9 @@ using ::ambsynth::testing::SourcePath;
 using ::ambsynth::testing::TempDir;
 
 std::vector<std::tuple<int, std::string, std::string>> Rows(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, "SELECT eval_id, params, metrics FROM evaluations ORDER BY eval_id", -1,
-                     &st, nullptr);
   std::vector<std::tuple<int, std::string, std::string>> rows;
-  while (sqlite3_step(st) == SQLITE_ROW)
-    rows.emplace_back(sqlite3_column_int(st, 0),
-                      reinterpret_cast<const char*>(sqlite3_column_text(st, 1)),
-                      reinterpret_cast<const char*>(sqlite3_column_text(st, 2)));
-  sqlite3_finalize(st);
-  sqlite3_close(db);
+  for (const auto& r : ResultStore(db_path, ResultStore::Access::kReadOnly).Rows(""))
+    rows.emplace_back(r.eval_id, r.params, r.metrics);
   return rows;
 }
 

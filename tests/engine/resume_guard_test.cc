@@ -5,7 +5,6 @@
 // store is bad input (exit 2), not a crash.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "ambsynth/study/result_store.h"
 #include "testutil/testutil.h"
 
 namespace ambsynth {
@@ -32,33 +32,17 @@ using ::ambsynth::testing::TempDir;
 // eval_ids of the store, in order (duplicates would show as repeats: the
 // table's key is (run_id, eval_id), so a second run id would too).
 std::vector<int> StoreIds(const std::string& db_path) {
-  sqlite3* db = nullptr;
   std::vector<int> ids;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return ids;
+  try {
+    for (const auto& r : ResultStore(db_path, ResultStore::Access::kReadOnly).Rows(""))
+      ids.push_back(r.eval_id);
+  } catch (const std::runtime_error&) {
   }
-  sqlite3_busy_timeout(db, 5000);
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT eval_id FROM evaluations ORDER BY eval_id", -1, &st,
-                         nullptr) == SQLITE_OK)
-    while (sqlite3_step(st) == SQLITE_ROW) ids.push_back(sqlite3_column_int(st, 0));
-  sqlite3_finalize(st);
-  sqlite3_close(db);
   return ids;
 }
 
 std::string Meta(const std::string& db_path, const std::string& key) {
-  sqlite3* db = nullptr;
-  std::string v;
-  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = ?", -1, &st, nullptr);
-  sqlite3_bind_text(st, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  if (sqlite3_step(st) == SQLITE_ROW) v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return v;
+  return ResultStore(db_path, ResultStore::Access::kReadOnly).Meta(key);
 }
 
 void ExpectAll(const std::vector<int>& ids, int n) {
@@ -103,8 +87,7 @@ TEST(ResumeGuard, ChangedStudyIsRefusedNamingTheChange) {
   const std::string changed = dir.Write("changed.yaml", text);
   const auto added = RunCli("run " + changed + " --out " + out + " --resume");
   EXPECT_EQ(added.exit_code, 2) << added.err;
-  EXPECT_NE(added.err.find("numerics.modes: not stored, now '30'"), std::string::npos)
-      << added.err;
+  EXPECT_NE(added.err.find("numerics.modes: not stored, now '30'"), std::string::npos) << added.err;
   ExpectAll(StoreIds(out + "/store.sqlite"), 200);  // untouched
 }
 

@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +23,7 @@
 #include <vector>
 
 #include "ambsynth/study/config_tree.h"
+#include "ambsynth/study/result_store.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 #include "testutil/testutil.h"
@@ -38,39 +38,22 @@ using ::ambsynth::testing::TempDir;
 using Row =
     std::tuple<int, std::string, std::string, std::string>;  // eval_id, params, metrics, status
 
+// The store's rows through its one reader (study/result_store.h).
 std::vector<Row> StoreRows(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  EXPECT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db,
-                     "SELECT eval_id, params, metrics, status FROM evaluations ORDER BY eval_id",
-                     -1, &st, nullptr);
   std::vector<Row> rows;
-  while (sqlite3_step(st) == SQLITE_ROW)
-    rows.emplace_back(sqlite3_column_int(st, 0),
-                      reinterpret_cast<const char*>(sqlite3_column_text(st, 1)),
-                      reinterpret_cast<const char*>(sqlite3_column_text(st, 2)),
-                      reinterpret_cast<const char*>(sqlite3_column_text(st, 3)));
-  sqlite3_finalize(st);
-  sqlite3_close(db);
+  for (const auto& r : ResultStore(db_path, ResultStore::Access::kReadOnly).Rows(""))
+    rows.emplace_back(r.eval_id, r.params, r.metrics, ToString(r.status));
   return rows;
 }
 
+// Rows stored so far, while a run may be writing (0 when the store does not
+// exist yet).
 int StoreCount(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
+  try {
+    return static_cast<int>(ResultStore(db_path, ResultStore::Access::kReadOnly).Rows("").size());
+  } catch (const std::runtime_error&) {
     return 0;
   }
-  sqlite3_busy_timeout(db, 1000);
-  sqlite3_stmt* st = nullptr;
-  int n = 0;
-  if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM evaluations", -1, &st, nullptr) == SQLITE_OK &&
-      sqlite3_step(st) == SQLITE_ROW)
-    n = sqlite3_column_int(st, 0);
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return n;
 }
 
 TEST(SweepCandidates, GridOrderAndLatinHypercube) {
@@ -453,25 +436,24 @@ TEST_P(Interrupted, StopsByItsOwnMechanismAndResumesToTheUninterruptedRows) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Searches, Interrupted,
-    ::testing::Values(
-        Interrupt{"NloptCobyla",
-                  "tests/engine/data/optimize_small.yaml",
-                  {"model.bodies.shaft.sections.0.elements=200"},
-                  "optimize",
-                  8},
-        Interrupt{"Ipopt",
-                  "tests/engine/data/optimize_small.yaml",
-                  {"model.bodies.shaft.sections.0.elements=200", "optimize.algorithm=IPOPT"},
-                  "optimize",
-                  8},
-        Interrupt{"CeresFit",
-                  "tests/engine/data/fit_small.yaml",
-                  {"model.bodies.shaft.sections.0.elements=60"},
-                  "fit",
-                  40}),
-    [](const ::testing::TestParamInfo<Interrupt>& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(Searches, Interrupted,
+                         ::testing::Values(Interrupt{"NloptCobyla",
+                                                     "tests/engine/data/optimize_small.yaml",
+                                                     {"model.bodies.shaft.sections.0.elements=200"},
+                                                     "optimize",
+                                                     8},
+                                           Interrupt{"Ipopt",
+                                                     "tests/engine/data/optimize_small.yaml",
+                                                     {"model.bodies.shaft.sections.0.elements=200",
+                                                      "optimize.algorithm=IPOPT"},
+                                                     "optimize",
+                                                     8},
+                                           Interrupt{"CeresFit",
+                                                     "tests/engine/data/fit_small.yaml",
+                                                     {"model.bodies.shaft.sections.0.elements=60"},
+                                                     "fit",
+                                                     40}),
+                         [](const ::testing::TestParamInfo<Interrupt>& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace ambsynth

@@ -22,9 +22,9 @@
 // Metrics: the named scalars of study/metrics.h (objectives and constraints
 // name them).
 //
-// Store: `DIR/store.sqlite` (WAL), table `evaluations` with one row per
-// evaluation: run_id, eval_id, params (JSON), metrics (JSON), status (ok |
-// failed), message, started, finished (UTC ISO 8601), worker. Each row is
+// Store: `DIR/store.sqlite` (schema and access: study/result_store.h), one
+// row per evaluation: run_id, eval_id, params (JSON), metrics (JSON), status
+// (ok | failed), message, started, finished (UTC ISO 8601), worker. Each row is
 // committed on its own, so a killed run loses only the evaluations in flight;
 // `--resume` reopens the store and evaluates only the missing ids. Every
 // evaluation runs with single-threaded BLAS, so the rows do not depend on
@@ -32,7 +32,7 @@
 // evaluation (bad geometry, a solver failure) is a row with status failed and
 // its message; the sweep goes on. At the end `evaluations.csv` (eval_id,
 // status, one column per parameter, one per metric, message, seconds; sorted
-// by eval_id) and `summary.json` are written.
+// by eval_id) and `summary.json` are written (report/sweep_output.h).
 #pragma once
 
 #include <map>
@@ -79,8 +79,8 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
 /// order); the optimisers are deterministic for a seed, so `--resume` replays
 /// the stored rows (same ids and parameters) without evaluating them again and
 /// continues. A failed evaluation counts as infeasible with objective 1e30.
-/// A constraint {metric, min, max} is g = (min - m) / max(1, |min|) <= 0 and
-/// g = (m - max) / max(1, |max|) <= 0. summary.json gets `optimum` (the best
+/// The objective and the constraints are study/optimization_goal.h (recorded
+/// in summary.json `optimize`, which the report reads back). summary.json gets `optimum` (the best
 /// feasible stored evaluation: eval_id, parameters, objective, metrics) or
 /// null. Evaluations run one at a time (`--jobs` does not apply).
 SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_file,

@@ -72,6 +72,12 @@ std::string ScalarString(const ConfigNode& n, const std::string& key);
 [[noreturn]] void ThrowAtField(const std::invalid_argument& e, const ConfigNode& node,
                                const std::string& what);
 
+/// A speed, frequency or stiffness grid: a list of values, one value, or
+/// {from, to, points, scale: linear | log}; ascending, in SI of `d`. `what`
+/// names the mapping in messages ("analyses.campbell").
+std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
+                              const std::string& what);
+
 /// Requires a sequence (error otherwise).
 const ConfigNode& RequireSeq(const ConfigNode& n, const std::string& key);
 /// Requires a mapping.

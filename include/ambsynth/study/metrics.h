@@ -28,7 +28,8 @@
 //   (sum), actuator.bias_flux_T (largest), actuator.bias_flux_ratio (largest
 //   B0/Bsat), actuator.ki_N_per_A
 //   and actuator.ks_N_per_m (first bearing), modal.f1_hz ... modal.f12_hz (first
-//   modal speed), campbell.modes.
+//   modal speed), campbell.modes; and those of the analysis modules
+//   (study/analysis_module.h AddMetrics).
 //
 #pragma once
 

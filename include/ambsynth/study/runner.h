@@ -19,7 +19,6 @@ struct RunResults {
   std::vector<ModalResult> modal;  ///< one per modal speed
   CampbellResult campbell;
   std::vector<CriticalSpeed> critical_speeds;
-  UcsResult ucs;
   std::vector<std::string> warnings;
   std::vector<std::string> analyses;  ///< names of the analyses run
   int retained_modes = 0;
@@ -41,13 +40,23 @@ struct RunResults {
   double closed_loop_backward_error = 0.0;
   double sensitivity_speed = 0.0;
   std::vector<AxisResponse> sensitivity, controller_bode, loop_gain, compliance;
-  std::vector<AxisResponse> pair_responses;        ///< analysis frequency_response
   HarmonicResponseResult harmonic;                 ///< analysis harmonic_response
   std::vector<SensitivityPeak> sensitivity_peaks;  ///< refined (frequency_response.h)
   bool sensitivity_valid = true;                   ///< the loop is stable at sensitivity_speed
   std::vector<LoopMargins> margins;                ///< per axis at sensitivity_speed
   /// analysis sensitivity, peak_speeds: the peaks at each further speed.
   std::vector<std::pair<double, std::vector<SensitivityPeak>>> sensitivity_speed_peaks;
+  /// The results of the analyses that are modules (study/analysis_module.h),
+  /// in the order they ran.
+  std::vector<ModuleResult> modules;
+
+  /// The output of the module `name` (null when it did not run); cast to
+  /// the module's own type (include/ambsynth/analyses/NAME.h).
+  const AnalysisOutput* ModuleOutput(std::string_view name) const {
+    for (const auto& r : modules)
+      if (r.module->name() == name) return r.output.get();
+    return nullptr;
+  }
 };
 
 /// The closed loop of a study: the structure without the bearings' equivalent

@@ -37,6 +37,7 @@
 //     campbell:        {speeds, max_frequency, mac_threshold}
 //     critical_speeds: {harmonics: [1, 2, ...]}
 //     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
+//                      (a module: src/analyses/ucs_map/ucs_map.cc)
 //     closed_loop:     {speeds: GRID, band, mac_threshold,   (needs `controllers`)
 //                       exclude: [{above, below, label, reason, max_loop_gain_db}]}
 //                      the verdict covers every retained mode; an exclusion
@@ -45,7 +46,8 @@
 //                      (default -6 dB) around it (analysis/closed_loop_modal.h)
 //     sensitivity:     {speed, frequencies: GRID}            (needs `controllers`)
 //     frequency_response: {speed, frequencies: GRID, pairs: [{input, output}]}
-//                      named signals of system/closed_loop.h (needs `controllers`)
+//                      named signals of system/closed_loop.h (needs `controllers`;
+//                      a module: src/analyses/frequency_response/)
 //     harmonic_response: {speeds: GRID, clearance, zones: [0.3, 0.4, 0.5]}
 //                      imbalance and runout response, waterfall, margins
 //                      (needs `controllers` and `disturbances`)
@@ -68,6 +70,7 @@
 #include "ambsynth/control/controller.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/rotor/rotor_model.h"
+#include "ambsynth/study/analysis_module.h"
 #include "ambsynth/study/config_tree.h"
 #include "ambsynth/study/disturbance_config.h"
 #include "ambsynth/study/sweep_config.h"
@@ -93,11 +96,6 @@ struct CriticalSpeedsSpec {
   std::vector<int> harmonics;
 };
 
-struct UcsSpec {
-  bool enabled = false;
-  UcsOptions options;
-};
-
 struct ClosedLoopAnalysisSpec {
   bool enabled = false;
   std::vector<double> speeds;  ///< rad/s
@@ -115,13 +113,6 @@ struct SensitivitySpec {
   /// (sensitivity_speeds.csv); summary.json and the metric sensitivity.peak_max
   /// take the largest peak over `speed` and these.
   std::vector<double> peak_speeds;
-};
-
-struct FrequencyResponseSpec {
-  bool enabled = false;
-  double speed = 0.0;               ///< rad/s
-  std::vector<double> frequencies;  ///< rad/s
-  std::vector<SignalPair> pairs;    ///< input/output names (system/closed_loop.h)
 };
 
 struct HarmonicResponseSpec {
@@ -154,13 +145,14 @@ struct Study {
   ModalAnalysisSpec modal;
   CampbellSpec campbell;
   CriticalSpeedsSpec critical_speeds;
-  UcsSpec ucs;
   std::vector<ControllerSpec> controllers;  ///< per bearing axis (when `controllers` is given)
   ClosedLoopAnalysisSpec closed_loop;
   SensitivitySpec sensitivity;
-  FrequencyResponseSpec frequency_response;
   DisturbanceSpec disturbances;
   HarmonicResponseSpec harmonic_response;
+  /// The analyses that are modules (study/analysis_module.h: ucs_map, ...),
+  /// in registry order.
+  std::vector<ModuleAnalysis> modules;
   SweepSpec sweep;        ///< `sweep` (engine/sweep.h)
   OptimizeSpec optimize;  ///< `optimize` (engine/sweep.h)
   FitSpec fit;            ///< `fit` (engine/sweep.h RunFit)

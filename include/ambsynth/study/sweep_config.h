@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ambsynth/study/config_tree.h"
+#include "ambsynth/study/optimization_goal.h"
 
 namespace ambsynth {
 
@@ -37,30 +38,6 @@ struct SweepSpec {
 /// Parses `sweep` (variables' paths are checked against the study by the caller).
 SweepSpec ParseSweep(const ConfigNode& node);
 
-/// A bound on a named metric: min <= metric <= max (either may be absent).
-struct MetricBound {
-  std::string metric;
-  bool has_min = false, has_max = false;
-  double min = 0.0, max = 0.0;
-  SourceMark mark;
-};
-
-/// The study's `optimize` block (engine/sweep.h):
-///   optimize:
-///     algorithm: COBYLA        # DIRECT_L, CRS2, ISRES, COBYLA, BOBYQA, SBPLX, IPOPT
-///     polish: false            # local polishing after a global algorithm
-///     max_evaluations: 200
-///     seed: 1
-///     variables: [{name, path | paths, from, to, start}]   # start: default mid-range
-///     objective: {metric: voltage.peak_max_V, direction: minimize | maximize}
-///     constraints: [{metric: stability.stable, min: 1}, {metric: voltage.margin_min, min: 0.2}]
-/// One term of a weighted-sum objective: weight * metric / scale.
-struct ObjectiveTerm {
-  std::string metric;
-  double weight = 1.0;
-  double scale = 1.0;
-};
-
 /// The epsilon-constraint Pareto sweep: for each epsilon of `values`, one
 /// optimisation of the objective with the extra constraint metric <= epsilon.
 struct ParetoSpec {
@@ -76,6 +53,15 @@ struct AcceptanceSpec {
   double objective_bound = 0.0;  ///< the best feasible objective is below (minimize) / above
 };
 
+/// The study's `optimize` block (engine/sweep.h):
+///   optimize:
+///     algorithm: COBYLA        # DIRECT_L, CRS2, ISRES, COBYLA, BOBYQA, SBPLX, IPOPT
+///     polish: false            # local polishing after a global algorithm
+///     max_evaluations: 200
+///     seed: 1
+///     variables: [{name, path | paths, from, to, start}]   # start: default mid-range
+///     objective: {metric: voltage.peak_max_V, direction: minimize | maximize}
+///     constraints: [{metric: stability.stable, min: 1}, {metric: voltage.margin_min, min: 0.2}]
 struct OptimizeSpec {
   bool enabled = false;
   std::string algorithm = "COBYLA";
@@ -85,10 +71,9 @@ struct OptimizeSpec {
   double initial_step = 0.0;             ///< fraction of each range (engine/optimize.h); 0: default
   int multistart = 1;                    ///< starts (engine/optimize.h)
   std::vector<SweepVariable> variables;  ///< values = {from, to, start}
-  std::string objective;                 ///< metric name, or "weighted_sum" with `terms`
-  std::vector<ObjectiveTerm> terms;
-  bool maximize = false;
-  std::vector<MetricBound> constraints;
+  /// objective (a metric, or "weighted_sum" with terms), direction and
+  /// constraints: the rules of study/optimization_goal.h.
+  OptimizationGoal goal;
   ParetoSpec pareto;
   AcceptanceSpec acceptance;
 };

@@ -306,15 +306,6 @@ function modeShapes() {
   }
   return [traces, base({xaxis: ax("axial position z (m)"), yaxis: ax("translation (normalised, -)")})];
 }
-function ucs() {
-  const traces = [];
-  let i = 0;
-  for (const [o, g] of groupBy(rows(D.ucs), r => r.order))
-    traces.push({type: "scatter", mode: "lines", name: "order " + o, x: g.map(r => r.stiffness_N_per_m),
-                 y: g.map(r => r.speed_rpm), line: {color: COLORS[i++ % COLORS.length]}});
-  return [traces, base({xaxis: ax("bearing stiffness (N/m)", {type: "log"}), yaxis: ax("critical speed (rpm)")})];
-}
-
 // ---- Sweeps and optimisations -------------------------------------------------------------------
 const CLASS_COLORS = {"feasible": "#2ca02c", "ok, stable": "#2ca02c", "ok": "#1f77b4",
                       "infeasible": "#ff7f0e", "ok, unstable": "#ff7f0e", "failed": "#d62728"};
@@ -403,11 +394,12 @@ const BUILDERS = {
   "plot-current-margin": () => margin(D.current, "peak_current_A", "limit_A", "peak coil current (A)", "current limit (A)"),
   "plot-displacement": displacement,
   "plot-mode-shapes": modeShapes,
-  "plot-ucs": ucs,
   "plot-history": history,
   "plot-candidates": candidates,
   "plot-pareto": pareto,
 };
+// The analysis modules' figures (src/analyses/*/*.js, placed before this file).
+if (typeof MODULE_BUILDERS !== "undefined") Object.assign(BUILDERS, MODULE_BUILDERS);
 if (typeof EXTRA_BUILDERS !== "undefined") Object.assign(BUILDERS, EXTRA_BUILDERS);
 for (const div of document.querySelectorAll("div.plot")) {
   const b = BUILDERS[div.id];
