@@ -12,6 +12,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "testutil/testutil.h"
 
@@ -67,6 +69,18 @@ class ReportTest : public ::testing::Test {
 
 nlohmann::json Summary(const std::string& dir) {
   return nlohmann::json::parse(ReadText(dir + "/summary.json"));
+}
+
+// The class of each evaluation in report.html's embedded data (feasible,
+// infeasible, failed, ok, ...), in evaluation order.
+std::vector<std::string> ReportClasses(const std::string& dir) {
+  const std::string html = ReadText(dir + "/report.html");
+  const std::string open = "<script type=\"application/json\" id=\"report-data\">";
+  const size_t a = html.find(open);
+  if (a == std::string::npos) return {};
+  const size_t b = html.find("</script>", a);
+  const auto data = nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+  return data["sweep"]["class"].get<std::vector<std::string>>();
 }
 
 TempDir* ReportTest::dir_ = nullptr;
@@ -266,6 +280,36 @@ TEST_F(ReportTest, CompareSweepEvaluationsAndOptimisationViolations) {
   ASSERT_EQ(j0["candidates"][0]["violations"].size(), 1u);
   EXPECT_NE(j0["candidates"][0]["violations"][0].get<std::string>().find("modal.f1_hz"),
             std::string::npos);
+}
+
+// Feasibility comes from the goal the run recorded in summary.json
+// (study/optimization_goal.h), never from the study file: a copy of the
+// optimisation whose recorded bound is raised from 30 to 60 Hz finds
+// evaluation 0 (50.5 Hz) feasible though the study still says 30, and one
+// whose summary records no constraints (an older run directory) has its
+// feasibility unknown (no violations, points coloured by status).
+TEST_F(ReportTest, OptimisationFeasibilityIsReadFromTheRunDirectoryAlone) {
+  RunSweeps();
+  TempDir t;
+  for (const char* name : {"raised", "unrecorded"}) {
+    const std::string copy = t.File(name);
+    fs::copy(opt_, copy, fs::copy_options::recursive);
+    nlohmann::json s = Summary(copy);
+    ASSERT_EQ(s["optimize"]["constraints"].size(), 1u);
+    ASSERT_EQ(s["optimize"]["constraints"][0]["max"].get<double>(), 30.0);
+    if (std::string(name) == "raised")
+      s["optimize"]["constraints"][0]["max"] = 60.0;
+    else
+      s["optimize"].erase("constraints");
+    std::ofstream(copy + "/summary.json") << s.dump(2);
+    const auto r = RunCli("compare " + copy + ":0 --format json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(nlohmann::json::parse(r.out)["candidates"][0]["violations"].empty()) << name;
+    ASSERT_EQ(RunCli("report " + copy).exit_code, 0) << name;
+    EXPECT_EQ(ReportClasses(copy).at(0), std::string(name) == "raised" ? "feasible" : "ok") << name;
+  }
+  // The original: evaluation 0 violates the recorded 30 Hz.
+  EXPECT_EQ(ReportClasses(opt_).at(0), "infeasible");
 }
 
 TEST_F(ReportTest, BadRunDirectoryIsExitCode2NamingIt) {
