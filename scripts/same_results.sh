@@ -14,14 +14,17 @@
 #   --work DIR   scratch directory (default /tmp/ambsynth-same-results); the
 #                outputs land in DIR/ref and DIR/new.
 #   --jobs N     --jobs of the sweeps (default 2; rows do not depend on it).
+#   --quick      the co-design optimisation at 6 evaluations instead of its 80
+#                (the slowest study by far: ~45 s per evaluation on a busy
+#                2-core machine); everything else as written.
 #   --reuse-ref  keep the reference outputs of an earlier call with the same
 #                reference binary (DIR/ref/.complete names it) and run only the
 #                new binary: for checking one refactoring step after another.
 #
 # Both binaries run the study files of this tree, from this tree's root (the
 # check is of the code, not of the studies). Optimisations and sweeps run as
-# written (the co-design's 80 evaluations are the longest: ~15 min per binary
-# on 2 cores). Exit code 0 when every output is the same, 1 otherwise (the
+# written unless --quick (the co-design's 80 evaluations take 20-60 min per
+# binary on 2 cores; everything else about 10 min). Exit code 0 when every output is the same, 1 otherwise (the
 # differences are printed), 2 on bad arguments.
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -33,6 +36,7 @@ NEW_BIN="$ROOT/build/ambsynth"
 WORK=/tmp/ambsynth-same-results
 JOBS=2
 REUSE_REF=0
+QUICK=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --ref-bin) REF_BIN=$2; shift 2 ;;
@@ -40,6 +44,7 @@ while [ $# -gt 0 ]; do
     --work) WORK=$2; shift 2 ;;
     --jobs) JOBS=$2; shift 2 ;;
     --reuse-ref) REUSE_REF=1; shift ;;
+    --quick) QUICK=1; shift ;;
     *) echo "same_results.sh: unknown argument '$1'" >&2; usage ;;
   esac
 done
@@ -68,7 +73,9 @@ fi
 cases() {
   for s in studies/*.yaml; do
     n=$(basename "$s" .yaml)
-    printf '%s\t%s\n' "$n" "\"\$BIN\" run $s --out \"\$OUT/$n\" --jobs $JOBS"
+    extra=""
+    [ $QUICK = 1 ] && [ "$n" = flywheel_codesign ] && extra=" --set optimize.max_evaluations=6"
+    printf '%s\t%s\n' "$n" "\"\$BIN\" run $s --out \"\$OUT/$n\" --jobs $JOBS$extra"
   done
   printf '%s\t%s\n' codesign_optimum \
     "\"\$BIN\" run studies/flywheel_codesign.yaml --single --set-file studies/flywheel_codesign_optimum.sets --out \"\$OUT/codesign_optimum\""
@@ -88,7 +95,7 @@ status=0
 for side in ref new; do
   if [ $side = ref ]; then BIN=$REF_BIN; else BIN=$NEW_BIN; fi
   OUT="$WORK/$side"
-  ref_id="$REF_REV $(cd "$(dirname "$REF_BIN")" && pwd)/$(basename "$REF_BIN") $(stat -c %Y "$REF_BIN")"
+  ref_id="$REF_REV $(cd "$(dirname "$REF_BIN")" && pwd)/$(basename "$REF_BIN") $(stat -c %Y "$REF_BIN") quick=$QUICK"
   if [ $side = ref ] && [ $REUSE_REF = 1 ] && [ -f "$OUT/.complete" ] &&
      [ "$(cat "$OUT/.complete")" = "$ref_id" ]; then
     echo "== ref: reusing $OUT ($REF_REV)"

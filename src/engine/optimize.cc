@@ -59,20 +59,29 @@ struct Algo {
   bool constraints;
 };
 
-Algo NloptAlgorithm(const std::string& name) {
-  if (name == "DIRECT_L") return {NLOPT_GN_DIRECT_L, false};
-  if (name == "CRS2") return {NLOPT_GN_CRS2_LM, false};
-  if (name == "ISRES") return {NLOPT_GN_ISRES, true};
-  if (name == "COBYLA") return {NLOPT_LN_COBYLA, true};
-  if (name == "BOBYQA") return {NLOPT_LN_BOBYQA, false};
-  if (name == "SBPLX") return {NLOPT_LN_SBPLX, false};
-  throw std::invalid_argument(fmt::format(
-      "algorithm: unknown '{}' (DIRECT_L, CRS2, ISRES, COBYLA, BOBYQA, SBPLX, IPOPT)", name));
+Algo NloptAlgorithm(OptimizerAlgorithm a) {
+  switch (a) {
+    case OptimizerAlgorithm::kDirectL:
+      return {NLOPT_GN_DIRECT_L, false};
+    case OptimizerAlgorithm::kCrs2:
+      return {NLOPT_GN_CRS2_LM, false};
+    case OptimizerAlgorithm::kIsres:
+      return {NLOPT_GN_ISRES, true};
+    case OptimizerAlgorithm::kCobyla:
+      return {NLOPT_LN_COBYLA, true};
+    case OptimizerAlgorithm::kBobyqa:
+      return {NLOPT_LN_BOBYQA, false};
+    case OptimizerAlgorithm::kSbplx:
+      return {NLOPT_LN_SBPLX, false};
+    case OptimizerAlgorithm::kIpopt:
+      break;
+  }
+  throw std::invalid_argument(fmt::format("algorithm: {} is not an NLopt algorithm", ToString(a)));
 }
 
 OptimizationResult RunNlopt(const OptimizationProblem& p, const OptimizerOptions& o,
-                            const std::string& name, std::vector<double> x) {
-  const Algo a = NloptAlgorithm(name);
+                            OptimizerAlgorithm algorithm, std::vector<double> x) {
+  const Algo a = NloptAlgorithm(algorithm);
   const unsigned n = static_cast<unsigned>(x.size());
   nlopt_srand(static_cast<unsigned long>(o.seed));
   nlopt_opt opt = nlopt_create(a.id, n);
@@ -105,14 +114,14 @@ OptimizationResult RunNlopt(const OptimizationProblem& p, const OptimizerOptions
     // No evaluation after a stop request: the caller reports the stored rows.
     r.f = std::numeric_limits<double>::quiet_NaN();
     r.max_violation = std::numeric_limits<double>::infinity();
-    r.message = fmt::format("NLopt {}: stopped on request", name);
+    r.message = fmt::format("NLopt {}: stopped on request", ToString(algorithm));
     return r;
   }
   r.f = p.objective(x);
   r.max_violation = Violation(p, x);
   r.feasible = r.max_violation <= o.constraint_tolerance * 10;
   // NLopt's own name of the outcome (e.g. XTOL_REACHED, MAXEVAL_REACHED).
-  r.message = fmt::format("NLopt {}: {}", name, nlopt_result_to_string(rc));
+  r.message = fmt::format("NLopt {}: {}", ToString(algorithm), nlopt_result_to_string(rc));
   if (rc < 0 && rc != NLOPT_ROUNDOFF_LIMITED) r.message += " (failure)";
   return r;
 }
@@ -259,10 +268,11 @@ OptimizationResult Optimize(const OptimizationProblem& p, const OptimizerOptions
   const auto once = [&](const std::vector<double>& x0) {
     OptimizationProblem q = p;
     q.x0 = x0;
-    if (o.algorithm == "IPOPT") return RunIpopt(q, o);
+    if (o.algorithm == OptimizerAlgorithm::kIpopt) return RunIpopt(q, o);
     OptimizationResult r = RunNlopt(q, o, o.algorithm, x0);
     if (o.polish && !r.stopped) {
-      const std::string local = p.constraints.empty() ? "BOBYQA" : "COBYLA";
+      const OptimizerAlgorithm local =
+          p.constraints.empty() ? OptimizerAlgorithm::kBobyqa : OptimizerAlgorithm::kCobyla;
       OptimizationResult l = RunNlopt(q, o, local, r.x);
       l.evaluations += r.evaluations;
       l.message = r.message + "; polished by " + l.message;

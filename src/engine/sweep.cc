@@ -368,8 +368,8 @@ struct StopScope {
 std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
   std::vector<std::vector<double>> out;
   const size_t nv = spec.variables.size();
-  if (spec.method == "list") return spec.list;
-  if (spec.method == "grid") {
+  if (spec.method == SweepMethod::kList) return spec.list;
+  if (spec.method == SweepMethod::kGrid) {
     std::vector<size_t> idx(nv, 0);
     while (true) {
       std::vector<double> c(nv);
@@ -390,7 +390,7 @@ std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec) {
     double x = var.log_scale ? lo * std::pow(hi / lo, t) : lo + t * (hi - lo);
     return var.integer ? std::round(x) : x;
   };
-  if (spec.method == "sobol") {  // engine/sobol.h; seed 0: the plain sequence
+  if (spec.method == SweepMethod::kSobol) {  // engine/sobol.h; seed 0: the plain sequence
     const auto pts =
         SobolPoints(spec.samples, static_cast<int>(nv), static_cast<std::uint64_t>(spec.seed));
     for (const auto& p : pts) {
@@ -489,7 +489,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
   j["sweep"] = {
-      {"method", spec.method},
+      {"method", ToString(spec.method)},
       {"evaluations", sum.total},
       {"stored", rows.size()},
       {"ok", std::count_if(rows.begin(), rows.end(), [](const auto& r) { return r.ok(); })},
@@ -644,7 +644,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   oo.constraint_tolerance = kConstraintTolerance;
   openblas_set_num_threads(1);
   spdlog::info("optimize '{}': {} with {} variable(s), at most {} evaluations{}", base.name,
-               spec.algorithm, spec.variables.size(), spec.max_evaluations,
+               ToString(spec.algorithm), spec.variables.size(), spec.max_evaluations,
                spec.pareto.enabled
                    ? fmt::format(" for each of {} epsilons of {}", stages, spec.pareto.metric)
                    : "");
@@ -720,7 +720,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   const Parsed* best = best_under({});
   nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
   j["optimize"] = goal.ToJson();
-  j["optimize"]["algorithm"] = spec.algorithm;
+  j["optimize"]["algorithm"] = ToString(spec.algorithm);
   j["optimize"]["evaluations"] = rows.size();
   j["optimize"]["message"] = message;
   j["optimize"]["complete"] = !sum.interrupted;

@@ -1,6 +1,7 @@
 #include "ambsynth/study/sweep_config.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -59,11 +60,44 @@ std::vector<SweepVariable> ParseBoundedVariables(MapReader* r, const char* what)
 
 }  // namespace
 
+namespace {
+
+template <class E>
+E FromName(const std::vector<std::string>& names, const std::string& name, const char* what) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<E>(i);
+  throw std::invalid_argument(
+      fmt::format("{}: unknown '{}' ({})", what, name, fmt::join(names, ", ")));
+}
+
+}  // namespace
+
+const std::vector<std::string>& SweepMethodNames() {
+  static const std::vector<std::string> names = {"grid", "list", "lhs", "sobol"};
+  return names;
+}
+const std::vector<std::string>& OptimizerAlgorithmNames() {
+  static const std::vector<std::string> names = {"DIRECT_L", "CRS2",  "ISRES", "COBYLA",
+                                                 "BOBYQA",   "SBPLX", "IPOPT"};
+  return names;
+}
+const std::string& ToString(SweepMethod m) { return SweepMethodNames().at(static_cast<size_t>(m)); }
+const std::string& ToString(OptimizerAlgorithm a) {
+  return OptimizerAlgorithmNames().at(static_cast<size_t>(a));
+}
+SweepMethod SweepMethodFromString(const std::string& name) {
+  return FromName<SweepMethod>(SweepMethodNames(), name, "method");
+}
+OptimizerAlgorithm OptimizerAlgorithmFromString(const std::string& name) {
+  return FromName<OptimizerAlgorithm>(OptimizerAlgorithmNames(), name, "algorithm");
+}
+
 SweepSpec ParseSweep(const ConfigNode& node) {
   SweepSpec s;
   s.enabled = true;
   MapReader r(node, "sweep");
-  s.method = r.Choice("method", {"grid", "list", "lhs", "sobol"}, "grid");
+  s.method = SweepMethodFromString(r.Choice("method", SweepMethodNames(), "grid"));
+  const bool sampled = s.method == SweepMethod::kLhs || s.method == SweepMethod::kSobol;
   s.seed = r.Int("seed", 1);
   s.samples = r.Int("samples", 0);
   std::set<std::string> names;
@@ -77,11 +111,11 @@ SweepSpec ParseSweep(const ConfigNode& node) {
       for (const auto& x : RequireSeq(*vals, "values").items())
         var.values.push_back(ScalarQuantity(x, "values", dim::None()));
       if (var.values.empty()) v.Fail("values", "list at least one value");
-    } else if (s.method != "list") {
+    } else if (s.method != SweepMethod::kList) {
       const double from = v.Quantity("from", dim::None()), to = v.Quantity("to", dim::None());
       if (!(to >= from)) v.Fail("to", "must not be below 'from'");
       if (var.log_scale && !(from > 0)) v.Fail("from", "must be positive on a log scale");
-      if (s.method == "lhs" || s.method == "sobol") {
+      if (sampled) {
         var.values = {from, to};
       } else {
         const int points = v.Int("points");
@@ -98,15 +132,14 @@ SweepSpec ParseSweep(const ConfigNode& node) {
     s.variables.push_back(var);
   }
   if (s.variables.empty()) r.Fail("variables", "list at least one variable");
-  if ((s.method == "lhs" || s.method == "sobol") && s.samples < 1)
-    r.Fail("samples", s.method + " needs samples >= 1");
-  if ((s.method == "lhs" || s.method == "sobol") && s.samples > kMaxSweepEvaluations)
+  if (sampled && s.samples < 1) r.Fail("samples", ToString(s.method) + " needs samples >= 1");
+  if (sampled && s.samples > kMaxSweepEvaluations)
     r.Fail("samples", fmt::format("asks for {} evaluations; a sweep takes at most {}", s.samples,
                                   kMaxSweepEvaluations));
-  if (s.method == "sobol" && s.variables.size() > 21)
+  if (s.method == SweepMethod::kSobol && s.variables.size() > 21)
     r.Fail("variables", "sobol designs take at most 21 variables");
-  if (s.method == "sobol" && s.seed < 0) r.Fail("seed", "must not be negative");
-  if (s.method == "list") {
+  if (s.method == SweepMethod::kSobol && s.seed < 0) r.Fail("seed", "must not be negative");
+  if (s.method == SweepMethod::kList) {
     for (const auto& item : RequireSeq(r.RequiredNode("list"), "list").items()) {
       MapReader lr(item, "sweep list entry");
       std::vector<double> row;
@@ -122,7 +155,7 @@ SweepSpec ParseSweep(const ConfigNode& node) {
   } else {
     r.Node("list");  // known key; unused for grid/lhs
   }
-  if (s.method == "grid") {
+  if (s.method == SweepMethod::kGrid) {
     // The product in floating point: 4 variables of 1e5 points overflow a long.
     double count = 1.0;
     for (const auto& var : s.variables) count *= static_cast<double>(var.values.size());
@@ -135,7 +168,7 @@ SweepSpec ParseSweep(const ConfigNode& node) {
                                       sizes, count, kMaxSweepEvaluations));
     }
   }
-  if (s.method == "list" && static_cast<long>(s.list.size()) > kMaxSweepEvaluations)
+  if (s.method == SweepMethod::kList && static_cast<long>(s.list.size()) > kMaxSweepEvaluations)
     r.Fail("list", fmt::format("{} candidates; a sweep takes at most {}", s.list.size(),
                                kMaxSweepEvaluations));
   r.Finish();
@@ -146,8 +179,8 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   OptimizeSpec o;
   o.enabled = true;
   MapReader r(node, "optimize");
-  o.algorithm = r.Choice(
-      "algorithm", {"DIRECT_L", "CRS2", "ISRES", "COBYLA", "BOBYQA", "SBPLX", "IPOPT"}, "COBYLA");
+  o.algorithm =
+      OptimizerAlgorithmFromString(r.Choice("algorithm", OptimizerAlgorithmNames(), "COBYLA"));
   o.polish = r.Bool("polish", false);
   o.max_evaluations = r.Int("max_evaluations", 200);
   if (o.max_evaluations < 1) r.Fail("max_evaluations", "must be at least 1");
@@ -256,8 +289,8 @@ FitSpec ParseFit(const ConfigNode& node, const std::string& study_file) {
   try {
     CheckInputFile(f.data_file, kMaxConfigFileBytes);
   } catch (const std::invalid_argument& e) {
-    throw InputError(dn.mark(), fmt::format("fit: cannot use the data file ({})", e.what()),
-                     "data", rel);
+    throw InputError(dn.mark(), fmt::format("fit: cannot use the data file ({})", e.what()), "data",
+                     rel);
   }
   std::ifstream in(f.data_file);
   if (!in) throw InputError(dn.mark(), "fit: cannot read the data file", "data", rel);

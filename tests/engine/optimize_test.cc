@@ -65,33 +65,33 @@ void ExpectRosenbrockSolution(const OptimizationResult& r, double tol) {
 
 TEST(Optimize, RosenbrockOnTheDisk) {
   OptimizerOptions o;
-  o.algorithm = "COBYLA";
+  o.algorithm = OptimizerAlgorithm::kCobyla;
   o.max_evaluations = 20000;
   ExpectRosenbrockSolution(Optimize(Rosenbrock({0, 0}), o), 1e-4);
-  o.algorithm = "IPOPT";
+  o.algorithm = OptimizerAlgorithm::kIpopt;
   ExpectRosenbrockSolution(Optimize(Rosenbrock({0, 0}), o), 1e-6);
   // Global then local polish, through the same interface.
-  o.algorithm = "ISRES";
+  o.algorithm = OptimizerAlgorithm::kIsres;
   o.max_evaluations = 20000;
   o.polish = true;
   ExpectRosenbrockSolution(Optimize(Rosenbrock({-1.5, 1.5}), o), 1e-4);
-  o.algorithm = "DIRECT_L";
+  o.algorithm = OptimizerAlgorithm::kDirectL;
   o.max_evaluations = 3000;
   ExpectRosenbrockSolution(Optimize(Rosenbrock({-1.5, 1.5}), o), 1e-4);
 }
 
 TEST(Optimize, HockSchittkowski71) {
   const double xs[4] = {1.0, 4.7429996, 3.8211500, 1.3794083};
-  for (const char* algo : {"IPOPT", "COBYLA"}) {
+  for (const OptimizerAlgorithm algo : {OptimizerAlgorithm::kIpopt, OptimizerAlgorithm::kCobyla}) {
     OptimizerOptions o;
     o.algorithm = algo;
     o.max_evaluations = 50000;
     o.constraint_tolerance = 1e-7;  // the equality as two inequalities has no interior
     const OptimizationResult r = Optimize(Hs071(), o);
-    ASSERT_EQ(r.x.size(), 4u) << algo;
-    for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.x[i], xs[i], 1e-4) << algo << " x" << i + 1;
-    EXPECT_NEAR(r.f, 17.0140173, 1e-5) << algo;
-    EXPECT_TRUE(r.feasible) << algo << " " << r.max_violation;
+    ASSERT_EQ(r.x.size(), 4u) << ToString(algo);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(r.x[i], xs[i], 1e-4) << ToString(algo) << " x" << i + 1;
+    EXPECT_NEAR(r.f, 17.0140173, 1e-5) << ToString(algo);
+    EXPECT_TRUE(r.feasible) << ToString(algo) << " " << r.max_violation;
   }
 }
 
@@ -114,7 +114,7 @@ TEST(Optimize, MultistartFindsTheGlobalOfTwoMinima) {
   };
   const double local = root(1.0), global = root(-1.0);
   OptimizerOptions o;
-  o.algorithm = "BOBYQA";
+  o.algorithm = OptimizerAlgorithm::kBobyqa;
   o.max_evaluations = 500;
   EXPECT_NEAR(Optimize(p, o).x[0], local, 1e-5);
   o.multistart = 4;
@@ -125,12 +125,11 @@ TEST(Optimize, MultistartFindsTheGlobalOfTwoMinima) {
 
 TEST(Optimize, DeterministicForASeed) {
   OptimizerOptions o;
-  o.algorithm = "ISRES";
+  o.algorithm = OptimizerAlgorithm::kIsres;
   o.max_evaluations = 3000;
   o.seed = 5;
   const auto a = Optimize(Rosenbrock({0, 0}), o), b = Optimize(Rosenbrock({0, 0}), o);
   EXPECT_EQ(a.x, b.x);
-  EXPECT_THROW(Optimize(Rosenbrock({0, 0}), OptimizerOptions{"NOPE"}), std::invalid_argument);
   EXPECT_THROW(Optimize(Rosenbrock({3, 0}), OptimizerOptions{}), std::invalid_argument);
 }
 
@@ -165,6 +164,25 @@ TEST(Fit, RecoversStiffnessAndModulusFromModalFrequencies) {
   fp.huber = 0.01;
   const FitResult h = Fit(fp);
   EXPECT_NEAR(h.p[0] / truth[0], 1.0, 1e-6);
+}
+
+// The one table of algorithm and sweep-method names (study/sweep_config.h):
+// every enum value round-trips; an unknown name lists the known ones.
+TEST(Optimize, AlgorithmAndMethodNamesRoundTrip) {
+  for (const std::string& n : OptimizerAlgorithmNames())
+    EXPECT_EQ(ToString(OptimizerAlgorithmFromString(n)), n);
+  EXPECT_EQ(OptimizerAlgorithmNames().size(), 7u);
+  EXPECT_EQ(ToString(OptimizerAlgorithm::kIpopt), "IPOPT");
+  for (const std::string& n : SweepMethodNames()) EXPECT_EQ(ToString(SweepMethodFromString(n)), n);
+  try {
+    OptimizerAlgorithmFromString("NOPE");
+    ADD_FAILURE() << "accepted NOPE";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("DIRECT_L, CRS2, ISRES, COBYLA, BOBYQA, SBPLX, IPOPT"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SweepMethodFromString("random"), std::invalid_argument);
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ int StoreCount(const std::string& db_path) {
 
 TEST(SweepCandidates, GridOrderAndLatinHypercube) {
   SweepSpec g;
-  g.method = "grid";
+  g.method = SweepMethod::kGrid;
   g.variables = {{"a", {"x"}, {1, 2, 3}, false, false, {}},
                  {"b", {"y"}, {10, 20}, false, false, {}}};
   const auto c = SweepCandidates(g);
@@ -68,7 +68,7 @@ TEST(SweepCandidates, GridOrderAndLatinHypercube) {
   EXPECT_EQ(c[5], (std::vector<double>{3, 20}));
 
   SweepSpec l;
-  l.method = "lhs";
+  l.method = SweepMethod::kLhs;
   l.samples = 50;
   l.seed = 7;
   l.variables = {{"a", {"x"}, {0.0, 1.0}, false, false, {}},
@@ -91,7 +91,7 @@ TEST(SweepCandidates, GridOrderAndLatinHypercube) {
   // shift) the first 2^6 points keep one point per 1/64 stratum of each
   // variable, on a linear and a log scale.
   SweepSpec q = l;
-  q.method = "sobol";
+  q.method = SweepMethod::kSobol;
   q.samples = 64;
   q.seed = 3;
   const auto p1 = SweepCandidates(q);

@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "ambsynth/study/sweep_config.h"  // OptimizerAlgorithm
+
 namespace ambsynth {
 
 struct OptimizationProblem {
@@ -42,7 +44,7 @@ struct OptimizationProblem {
 };
 
 struct OptimizerOptions {
-  std::string algorithm = "COBYLA";
+  OptimizerAlgorithm algorithm = OptimizerAlgorithm::kCobyla;
   bool polish = false;
   int max_evaluations = 2000;
   double xtol_rel = 1e-8;

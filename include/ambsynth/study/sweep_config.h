@@ -9,6 +9,22 @@
 
 namespace ambsynth {
 
+/// How a sweep's candidates are made (engine/sweep.h): the full factorial
+/// grid, an explicit list, a Latin hypercube, a Sobol sequence.
+enum class SweepMethod { kGrid, kList, kLhs, kSobol };
+/// The optimisers of an `optimize` block (engine/optimize.h runs them).
+enum class OptimizerAlgorithm { kDirectL, kCrs2, kIsres, kCobyla, kBobyqa, kSbplx, kIpopt };
+
+/// The names the study uses (grid, list, lhs, sobol; DIRECT_L, CRS2, ISRES,
+/// COBYLA, BOBYQA, SBPLX, IPOPT): the one table of them, in enum order.
+const std::vector<std::string>& SweepMethodNames();
+const std::vector<std::string>& OptimizerAlgorithmNames();
+const std::string& ToString(SweepMethod m);
+const std::string& ToString(OptimizerAlgorithm a);
+/// The enum of a name; std::invalid_argument listing the names otherwise.
+SweepMethod SweepMethodFromString(const std::string& name);
+OptimizerAlgorithm OptimizerAlgorithmFromString(const std::string& name);
+
 struct SweepVariable {
   std::string name;
   std::vector<std::string> paths;
@@ -28,7 +44,7 @@ inline constexpr long kMaxSweepEvaluations = 1000000;
 
 struct SweepSpec {
   bool enabled = false;
-  std::string method = "grid";
+  SweepMethod method = SweepMethod::kGrid;
   int seed = 1;
   int samples = 0;
   std::vector<SweepVariable> variables;
@@ -64,7 +80,7 @@ struct AcceptanceSpec {
 ///     constraints: [{metric: stability.stable, min: 1}, {metric: voltage.margin_min, min: 0.2}]
 struct OptimizeSpec {
   bool enabled = false;
-  std::string algorithm = "COBYLA";
+  OptimizerAlgorithm algorithm = OptimizerAlgorithm::kCobyla;
   bool polish = false;
   int max_evaluations = 200;
   int seed = 1;
