@@ -32,6 +32,7 @@
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
 #include "ambsynth/magnetics/bearing.h"
+#include "ambsynth/report/run_output.h"  // SummaryHeader
 #include "ambsynth/report/sweep_output.h"
 #include "ambsynth/study/result_store.h"
 #include "ambsynth/study/runner.h"
@@ -487,7 +488,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());
 
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
-  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   j["sweep"] = {
       {"method", ToString(spec.method)},
       {"evaluations", sum.total},
@@ -718,7 +719,7 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
             {"metrics", nlohmann::json::parse(p->row->metrics)}};
   };
   const Parsed* best = best_under({});
-  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   j["optimize"] = goal.ToJson();
   j["optimize"]["algorithm"] = ToString(spec.algorithm);
   j["optimize"]["evaluations"] = rows.size();
@@ -835,7 +836,7 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
   progress.Finish();
   const auto rows = WriteTables(store, run_id, spec.variables, dir);
   sum.total = static_cast<int>(rows.size());
-  nlohmann::json j = SweepSummaryHeader(base.name, run_id, study_file, started);
+  nlohmann::json j = SummaryHeader(base.name, run_id, study_file, started);
   nlohmann::json fj = {
       {"data_file", spec.data_file}, {"evaluations", rows.size()}, {"complete", !sum.interrupted}};
   if (!sum.interrupted) {

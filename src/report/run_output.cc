@@ -37,6 +37,21 @@ std::string HashText(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
+nlohmann::json SummaryHeader(const std::string& study, const std::string& run_id,
+                             const std::string& study_file, const std::string& started) {
+  nlohmann::json j;
+  j["study"] = study;
+  j["run_id"] = run_id;
+  j["study_file"] = study_file;
+  const Provenance prov = CurrentProvenance();
+  j["ambsynth_version"] = prov.version;
+  j["ambsynth_revision"] = prov.revision;
+  j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+  j["started"] = started;
+  j["finished"] = UtcNowIso();
+  return j;
+}
+
 std::string MakeRunId(const std::string& config_hash) {
   std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -390,23 +405,15 @@ void WriteRunDirectory(const std::string& dir, const Study& study, const RunResu
       WriteAxisResponseCsv((stage / "compliance.csv").string(), res.compliance);
     }
 
-    nlohmann::json j = module_summary;
-    j["study"] = study.name;
-    j["description"] = study.description;
-    j["run_id"] = info.run_id;
-    j["study_file"] = info.study_file;
-    j["config_hash"] = info.config_hash;
-    j["overrides"] = info.overrides;
-    const Provenance prov = CurrentProvenance();
-    j["ambsynth_version"] = prov.version;
-    j["ambsynth_revision"] = prov.revision;
-    const std::string finished = UtcNowIso();
-    j["started"] =
+    nlohmann::json j = SummaryHeader(
+        study.name, info.run_id, info.study_file,
         !info.started.empty()
             ? info.started
-            : UtcIso(std::time(nullptr) - static_cast<std::time_t>(std::ceil(res.seconds)));
-    j["finished"] = finished;
-    j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
+            : UtcIso(std::time(nullptr) - static_cast<std::time_t>(std::ceil(res.seconds))));
+    j.update(module_summary);
+    j["description"] = study.description;
+    j["config_hash"] = info.config_hash;
+    j["overrides"] = info.overrides;
     if (!study.controllers.empty()) j["controllers"] = ControllersJson(study);
     nlohmann::json bodies = nlohmann::json::array();
     for (size_t b = 0; b < model.spec().bodies.size(); ++b) {

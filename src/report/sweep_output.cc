@@ -7,7 +7,6 @@
 #include <set>
 
 #include "ambsynth/core/files.h"
-#include "ambsynth/core/provenance.h"
 
 namespace ambsynth {
 
@@ -127,21 +126,6 @@ void WriteBestOverrides(const nlohmann::json& params, const std::vector<SweepVar
       for (const auto& path : v.paths)
         f << path << "=" << SweepNumber(params.value(v.name, 0.0)) << "\n";
   });
-}
-
-nlohmann::json SweepSummaryHeader(const std::string& study, const std::string& run_id,
-                                  const std::string& study_file, const std::string& started) {
-  nlohmann::json j;
-  j["study"] = study;
-  j["run_id"] = run_id;
-  j["study_file"] = study_file;
-  const Provenance prov = CurrentProvenance();
-  j["ambsynth_version"] = prov.version;
-  j["ambsynth_revision"] = prov.revision;
-  j["machine"] = {{"hostname", prov.hostname}, {"cores", prov.cores}};
-  j["started"] = started;
-  j["finished"] = UtcNowIso();
-  return j;
 }
 
 void WriteSweepSummary(const nlohmann::json& summary, const std::string& dir) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,13 @@ struct RunOutputInfo {
   /// analyses' start estimated from their wall time.
   std::string started;
 };
+
+/// The identity and provenance keys every summary.json starts with (single
+/// runs, sweeps, optimisations, fits): study, run_id, study_file,
+/// ambsynth_version, ambsynth_revision, machine {hostname, cores}, started,
+/// finished (now).
+nlohmann::json SummaryHeader(const std::string& study, const std::string& run_id,
+                             const std::string& study_file, const std::string& started);
 
 /// A run id "YYYYMMDDTHHMMSSZ-xxxxxxxx" from the current UTC time and a hash.
 std::string MakeRunId(const std::string& config_hash);

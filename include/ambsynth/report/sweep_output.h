@@ -44,12 +44,6 @@ void WriteParetoCsv(const std::vector<ParetoPoint>& points, const std::string& m
 void WriteBestOverrides(const nlohmann::json& params, const std::vector<SweepVariable>& variables,
                         const std::string& dir);
 
-/// The identity and provenance keys every sweep, optimisation and fit
-/// summary.json starts with (study, run_id, study_file, version, revision,
-/// machine, started, finished now).
-nlohmann::json SweepSummaryHeader(const std::string& study, const std::string& run_id,
-                                  const std::string& study_file, const std::string& started);
-
 /// DIR/summary.json, written last.
 void WriteSweepSummary(const nlohmann::json& summary, const std::string& dir);
 
