@@ -73,6 +73,57 @@ std::shared_ptr<const ClosedLoopBasis> AnalysisCache::GetBasis(
   return Get(&bases_, key, make, &stats_.basis_hits, &stats_.basis_misses);
 }
 
+void CacheKey::Field(std::string_view name, char type, const std::string& value) {
+  text_ += fmt::format("{}={}:{}:{};", name, type, value.size(), value);
+}
+CacheKey& CacheKey::Add(std::string_view name, const std::string& value) {
+  Field(name, 's', value);
+  return *this;
+}
+CacheKey& CacheKey::Add(std::string_view name, double value) {
+  Field(name, 'd', fmt::format("{:.17g}", value));
+  return *this;
+}
+CacheKey& CacheKey::Add(std::string_view name, int value) {
+  Field(name, 'i', std::to_string(value));
+  return *this;
+}
+CacheKey& CacheKey::Add(std::string_view name, const SpringSpec& sp) {
+  CacheKey k;
+  k.Add("name", sp.name).Add("node_i", sp.node_i).Add("node_j", sp.node_j);
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      k.Add(fmt::format("k{}{}", i, j), sp.k(i, j)).Add(fmt::format("c{}{}", i, j), sp.c(i, j));
+  k.Add("k_tilt", sp.k_tilt).Add("c_tilt", sp.c_tilt);
+  Field(name, 'S', k.text());
+  return *this;
+}
+
+CacheKey ModelKey(const Study& study) {
+  CacheKey k;
+  k.Add("structure", study.structure_key).Add("short", study.model.short_element_ratio);
+  for (const auto& sp : study.model.springs) k.Add("spring", sp);
+  return k;
+}
+
+CacheKey StructureKey(const Study& study) {
+  // The bearings' names decide which springs are removed.
+  CacheKey k;
+  k.Add("structure", study.structure_key).Add("short", study.model.short_element_ratio);
+  for (const auto& b : study.bearings) k.Add("bearing", b.name);
+  return k;
+}
+
+CacheKey ClosedLoopBasisKey(const CacheKey& structure, const std::vector<SpringSpec>& nominal,
+                            const ClosedLoopModalOptions& options, double band_hz) {
+  CacheKey k;
+  k.Add("structure", structure.text());
+  for (const auto& sp : nominal) k.Add("nominal", sp);
+  k.Add("modes", options.modes).Add("check_modes", options.check_modes);
+  k.Add("shift", options.shift).Add("band_hz", band_hz);
+  return k;
+}
+
 namespace {
 
 AnalysisCache::Structure MakeStructure(const Study& study) {
@@ -103,12 +154,9 @@ AnalysisCache::Structure MakeStructure(const Study& study) {
 
 ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
   ClosedLoopSetup s;
-  // The bearings' names decide which springs are removed: part of the key.
-  std::string structure_key = study.structure_key;
-  for (const auto& b : study.bearings) structure_key += "|bearing:" + b.name;
-  structure_key += fmt::format("|short:{:.17g}", study.model.short_element_ratio);
+  const CacheKey structure_key = StructureKey(study);
   std::shared_ptr<const AnalysisCache::Structure> structure =
-      cache ? cache->GetStructure(structure_key, [&] { return MakeStructure(study); })
+      cache ? cache->GetStructure(structure_key.text(), [&] { return MakeStructure(study); })
             : std::make_shared<const AnalysisCache::Structure>(MakeStructure(study));
   s.model = structure->model;
   const RotorModel& m = *s.model;
@@ -127,8 +175,8 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
   for (const auto& im : study.disturbances.imbalance)
     if (std::find(d.force_nodes.begin(), d.force_nodes.end(), im.node) == d.force_nodes.end())
       d.force_nodes.push_back(im.node);
-  std::vector<SpringSpec> nominal;
-  s.basis_key = structure_key;
+  std::vector<SpringSpec>& nominal = s.nominal;
+  s.structure_key = structure_key;
   for (size_t b = 0; b < study.bearings.size(); ++b) {
     const BearingSpec& bs = study.bearings[b];
     const Actuator act(bs.actuator);
@@ -142,8 +190,6 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
           act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
       sp.k(a, a) = k > 0 ? k : act.Ks();
     }
-    s.basis_key += fmt::format("|{}:{}:{}:{:.17g}:{:.17g}", bs.name, bs.rotor_node, bs.stator_node,
-                               sp.k(0, 0), sp.k(1, 1));
     nominal.push_back(sp);
   }
   s.basis_K = m.K() + m.SpringStiffness(nominal);
@@ -245,14 +291,7 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
   const auto t0 = std::chrono::steady_clock::now();
   RunResults out;
   if (cache) {
-    std::string key =
-        fmt::format("{}|short:{:.17g}", study.structure_key, study.model.short_element_ratio);
-    for (const auto& sp : study.model.springs)
-      key += fmt::format(
-          "|{}:{}:{}:{:.17g},{:.17g},{:.17g},{:.17g}:{:.17g},{:.17g},{:.17g},{:.17g}:{:.17g},{:."
-          "17g}",
-          sp.name, sp.node_i, sp.node_j, sp.k(0, 0), sp.k(0, 1), sp.k(1, 0), sp.k(1, 1), sp.c(0, 0),
-          sp.c(0, 1), sp.c(1, 0), sp.c(1, 1), sp.k_tilt, sp.c_tilt);
+    const std::string key = ModelKey(study).text();
     out.model = cache->GetModel(key, [&] { return RotorModel(study.model); });
   } else {
     out.model = std::make_shared<const RotorModel>(study.model);
@@ -321,8 +360,8 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
     const auto make = [&] {
       return ComputeClosedLoopBasis(*setup.model, setup.basis_K, options, band);
     };
-    const std::string key = fmt::format("{}|modes:{}:{}:{:.17g}|band:{:.17g}", setup.basis_key,
-                                        options.modes, options.check_modes, options.shift, band);
+    const std::string key =
+        ClosedLoopBasisKey(setup.structure_key, setup.nominal, options, band).text();
     const ClosedLoopModalSolver solver(
         *setup.model, setup.def,
         cache ? cache->GetBasis(key, make) : std::make_shared<const ClosedLoopBasis>(make()),

@@ -5,6 +5,7 @@
 // holds the same values the run would compute, so this is exact equality).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,75 @@ TEST(AnalysisCache, ControllerOnlyChangesReuseStructureAndBasis) {
   // The whole model (bearings as equivalent springs) is reused likewise when
   // its springs are unchanged.
   EXPECT_GE(after[2].model_hits, 2);
+}
+
+// Every input of each cached computation is in its key: changing any one
+// field changes the key (so the cache misses), and the encoding cannot be
+// fooled by separators inside names.
+TEST(CacheKey, EveryKeyedFieldChangesTheKey) {
+  SpringSpec base;
+  base.name = "left";
+  base.node_i = 3;
+  base.node_j = -1;
+  base.k << 1e7, 1e3, 2e3, 1.1e7;
+  base.c << 100, 1, 2, 110;
+  base.k_tilt = 5;
+  base.c_tilt = 0.5;
+  const auto key = [](const SpringSpec& sp) { return CacheKey().Add("spring", sp); };
+  std::vector<SpringSpec> changed(14, base);
+  changed[0].name = "right";
+  changed[1].node_i = 4;
+  changed[2].node_j = 7;
+  for (int i = 0; i < 4; ++i) {
+    changed[3 + i].k(i / 2, i % 2) *= 1 + 1e-15;
+    changed[7 + i].c(i / 2, i % 2) *= 1 + 1e-15;
+  }
+  changed[11].k_tilt = 6;
+  changed[12].c_tilt = 0.6;
+  changed[13].k(0, 0) = std::nextafter(base.k(0, 0), 1e300);  // the last bit
+  for (size_t i = 0; i < changed.size(); ++i) EXPECT_NE(key(changed[i]), key(base)) << i;
+  EXPECT_EQ(key(base), key(base));
+  // Separators in values do not alias two different field lists.
+  EXPECT_NE(CacheKey().Add("a", std::string("x;b=s:1:y")), CacheKey().Add("a", "x").Add("b", "y"));
+
+  // The basis key: structure, every nominal spring, modes, check_modes, shift, band.
+  const CacheKey structure = CacheKey().Add("structure", std::string("model text"));
+  ClosedLoopModalOptions o;
+  o.modes = 100;
+  o.check_modes = 130;
+  o.shift = 4e4;
+  const CacheKey b0 = ClosedLoopBasisKey(structure, {base}, o, 2000.0);
+  EXPECT_NE(
+      ClosedLoopBasisKey(CacheKey().Add("structure", std::string("other")), {base}, o, 2000.0), b0);
+  EXPECT_NE(ClosedLoopBasisKey(structure, {changed[3]}, o, 2000.0), b0);
+  EXPECT_NE(ClosedLoopBasisKey(structure, {base, base}, o, 2000.0), b0);
+  ClosedLoopModalOptions o2 = o;
+  o2.modes = 101;
+  EXPECT_NE(ClosedLoopBasisKey(structure, {base}, o2, 2000.0), b0);
+  o2 = o;
+  o2.check_modes = 131;
+  EXPECT_NE(ClosedLoopBasisKey(structure, {base}, o2, 2000.0), b0);
+  o2 = o;
+  o2.shift = 4.1e4;
+  EXPECT_NE(ClosedLoopBasisKey(structure, {base}, o2, 2000.0), b0);
+  EXPECT_NE(ClosedLoopBasisKey(structure, {base}, o, 2001.0), b0);
+}
+
+// The model and structure keys of a study follow its parsed fields: a spring's
+// damping changes the model key but not the structure key (the loop structure
+// leaves the bearings' springs out); the short-element ratio changes both.
+TEST(CacheKey, StudyKeysFollowTheParsedStudy) {
+  const Study a = Candidate({});
+  EXPECT_EQ(ModelKey(Candidate({})), ModelKey(a));
+  const Study turns = Candidate({"model.bearings.left.actuator.turns=90"});
+  EXPECT_EQ(StructureKey(turns), StructureKey(a));
+  const Study shaft = Candidate({"model.bodies.shaft.sections.0.outer_diameter=52 mm"});
+  EXPECT_NE(ModelKey(shaft), ModelKey(a));
+  EXPECT_NE(StructureKey(shaft), StructureKey(a));
+  Study ratio = a;
+  ratio.model.short_element_ratio = 0.3;
+  EXPECT_NE(ModelKey(ratio), ModelKey(a));
+  EXPECT_NE(StructureKey(ratio), StructureKey(a));
 }
 
 }  // namespace

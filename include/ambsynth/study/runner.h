@@ -59,6 +59,40 @@ struct RunResults {
   }
 };
 
+/// A cache key (AnalysisCache): typed, named fields in an unambiguous
+/// encoding (each field `name=type:length:value`, numbers exactly, as 17
+/// significant digits), compared whole. Each cached computation builds its key
+/// in one function from exactly the inputs it takes (ModelKey, StructureKey,
+/// ClosedLoopBasisKey below), and tests/engine/cache_test.cc checks that
+/// changing any one of them changes the key.
+class CacheKey {
+ public:
+  CacheKey& Add(std::string_view name, const std::string& value);
+  CacheKey& Add(std::string_view name, double value);
+  CacheKey& Add(std::string_view name, int value);
+  /// A spring: every field of SpringSpec (name, nodes, k, c, tilt).
+  CacheKey& Add(std::string_view name, const SpringSpec& spring);
+  const std::string& text() const { return text_; }
+  bool operator==(const CacheKey& o) const { return text_ == o.text_; }
+  bool operator!=(const CacheKey& o) const { return text_ != o.text_; }
+
+ private:
+  void Field(std::string_view name, char type, const std::string& value);
+  std::string text_;
+};
+
+/// The whole model with its springs (bearings as their equivalent springs):
+/// the structure config, the short-element ratio, every spring.
+CacheKey ModelKey(const Study& study);
+/// The loop structure (the model without its bearings' springs, restricted):
+/// the structure config, the short-element ratio, the bearings' names.
+CacheKey StructureKey(const Study& study);
+/// The closed-loop modal basis (analysis/closed_loop_modal.h
+/// ComputeClosedLoopBasis): the structure, each bearing's nominal spring, the
+/// basis options it reads (modes, check_modes, shift) and the band.
+CacheKey ClosedLoopBasisKey(const CacheKey& structure, const std::vector<SpringSpec>& nominal,
+                            const ClosedLoopModalOptions& options, double band_hz);
+
 /// The closed loop of a study: the structure without the bearings' equivalent
 /// springs, the loop definition, and the basis stiffness (structure plus each
 /// bearing's nominal stiffness Ki ga Gs Kp - Ks from its controller's DC P
@@ -67,7 +101,8 @@ struct ClosedLoopSetup {
   std::shared_ptr<const RotorModel> model;
   ClosedLoopDefinition def;
   SparseMatrixD basis_K;
-  std::string basis_key;  ///< what the closed-loop modal basis depends on (AnalysisCache)
+  CacheKey structure_key;           ///< StructureKey(study)
+  std::vector<SpringSpec> nominal;  ///< each bearing's nominal spring (basis_K's part)
 };
 class AnalysisCache;
 ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache = nullptr);
