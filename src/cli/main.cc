@@ -3,7 +3,6 @@
 // Exit codes: 0 success, 1 a requested check failed, 2 bad input, 3 internal error.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
-
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -137,8 +136,15 @@ int Run(const std::string& file, const std::vector<std::string>& sets, std::stri
       std::cout << out << "\n";
       return 1;
     }
-    spdlog::info("sweep: {} evaluations, {} ok, {} failed, {} from the store", sum.total, sum.ok,
+    const char* kind = st.sweep.enabled ? "sweep" : st.optimize.enabled ? "optimize" : "fit";
+    spdlog::info("{}: {} evaluations, {} ok, {} failed, {} from the store", kind, sum.total, sum.ok,
                  sum.failed, sum.skipped);
+    if (!sum.brief.empty()) {
+      if (sum.brief_is_warning)
+        spdlog::warn("{}", sum.brief);
+      else
+        spdlog::info("{}", sum.brief);
+    }
     std::cout << out << "\n";
     if (sum.acceptance_failed) {
       spdlog::error("acceptance failed: {} (summary.json 'acceptance')", sum.acceptance_message);

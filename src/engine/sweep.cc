@@ -726,6 +726,22 @@ SweepSummary RunOptimization(const ConfigNode& root, const std::string& study_fi
   j["optimize"]["message"] = message;
   j["optimize"]["complete"] = !sum.interrupted;
   j["optimum"] = describe(best);
+  if (!sum.interrupted) {
+    if (best) {
+      sum.brief = fmt::format(
+          "optimum: evaluation {}, {} = {:.6g} ({}), every constraint met; {} ({} evaluations "
+          "stored)",
+          best->row->eval_id, goal.ObjectiveName(), goal.Objective(best->m),
+          goal.maximize ? "maximize" : "minimize", message, rows.size());
+    } else {
+      sum.brief = fmt::format(
+          "no feasible design among {} stored evaluations ({} failed); {} (summary.json "
+          "'optimum' is null)",
+          rows.size(),
+          std::count_if(rows.begin(), rows.end(), [](const auto& r) { return !r.ok(); }), message);
+      sum.brief_is_warning = true;
+    }
+  }
   if (best) WriteBestOverrides(nlohmann::json::parse(best->row->params), spec.variables, dir);
   if (spec.pareto.enabled) {
     // Per epsilon the best feasible design with metric <= epsilon; `dominated`
@@ -865,6 +881,9 @@ SweepSummary RunFit(const ConfigNode& root, const std::string& study_file, const
     fj["iterations"] = fr.iterations;
     fj["converged"] = fr.converged;
     fj["message"] = fr.message;
+    sum.brief = fmt::format("fit: cost {:.6g} after {} iterations, {}; {}", fr.cost, fr.iterations,
+                            fr.converged ? "converged" : "not converged", fr.message);
+    sum.brief_is_warning = !fr.converged;
     fj["huber"] = spec.huber;
     WriteBestOverrides(params, spec.variables, dir);
   }

@@ -5,6 +5,7 @@
 // with the rows of an uninterrupted one).
 #include "ambsynth/engine/sweep.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -234,6 +235,17 @@ TEST(Optimize, StudyFindsTheConstrainedOptimumAndResumeReplays) {
   const nlohmann::json j = summary();
   ASSERT_FALSE(j["optimum"].is_null()) << j.dump(2);
   EXPECT_NEAR(j["optimum"]["objective"].get<double>(), 30.0, 1e-3);
+  // The console names the optimum and NLopt's own outcome.
+  EXPECT_NE(r.err.find(fmt::format("optimum: evaluation {}, modal.f1_hz = ",
+                                   j["optimum"]["eval_id"].get<int>())),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("NLopt COBYLA: "), std::string::npos) << r.err;
+  // With a bound no design meets, it says so (exit 0: no acceptance declared).
+  const auto none =
+      RunCli("run " + study + " --out " + dir.File("none") + " --set optimize.constraints.0.max=1");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.err.find("warning: no feasible design among "), std::string::npos) << none.err;
   const size_t rows = StoreRows(out + "/store.sqlite").size();
   EXPECT_GT(rows, 3u);
   const auto again = RunCli("run " + study + " --out " + out + " --resume");

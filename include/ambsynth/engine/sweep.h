@@ -64,6 +64,12 @@ struct SweepSummary {
   /// The study's declared acceptance (optimize.acceptance) failed: exit code 1.
   bool acceptance_failed = false;
   std::string acceptance_message;
+  /// The outcome in one line for the console: an optimisation's optimum
+  /// (evaluation, objective, the optimiser's own outcome) or "no feasible
+  /// design" (then `brief_is_warning`), a fit's cost and convergence; empty for
+  /// a sweep and for an interrupted run.
+  std::string brief;
+  bool brief_is_warning = false;
 };
 
 /// Checks that every variable's paths resolve and give a valid study with the
