@@ -197,12 +197,6 @@ Eigen::MatrixXcd InverseFromLeftVectors(const GeneralEigenResult& e) {
   return W;
 }
 
-int FindOrThrow(const std::vector<SignalInfo>& list, const std::string& name) {
-  const int i = FindSignal(list, name);
-  if (i < 0) throw std::logic_error("closed loop: no signal named " + name);
-  return i;
-}
-
 }  // namespace
 
 ClosedLoopBasis ComputeClosedLoopBasis(const RotorModel& model, const SparseMatrixD& basis_K,
@@ -338,8 +332,7 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
   out.full_states = loop.states();
   const int naxes = 2 * static_cast<int>(def_.bearings.size());
   std::vector<std::string> axis(naxes);
-  for (int j = 0; j < naxes; ++j)
-    axis[j] = fmt::format("{}.{}", def_.bearings[j / 2].name, j % 2 == 0 ? "x" : "y");
+  for (int j = 0; j < naxes; ++j) axis[j] = signal_name::Axis(def_.bearings[j / 2].name, j % 2);
   Eigen::MatrixXd B, C, D;
   const Eigen::MatrixXd Ap = Reduce(loop, m, &B, &C, &D);
   const int np = static_cast<int>(Ap.rows());
@@ -350,12 +343,14 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
   for (const auto& w : loop.w_states) out.states.push_back(w);
   std::vector<int> inj(naxes), ctrl(naxes), cmd;
   for (int j = 0; j < naxes; ++j) {
-    inj[j] = FindOrThrow(loop.inputs, "inject." + axis[j]);
-    ctrl[j] = FindOrThrow(loop.outputs, "ctrl_in." + axis[j]);
+    const std::string& bearing = def_.bearings[j / 2].name;
+    inj[j] = SignalIndex(loop.inputs, signal_name::Inject(bearing, j % 2));
+    ctrl[j] = SignalIndex(loop.outputs, signal_name::CtrlIn(bearing, j % 2));
     out.inputs.push_back(loop.inputs[inj[j]]);
     out.outputs.push_back(loop.outputs[ctrl[j]]);
   }
-  const bool sampled = FindSignal(loop.inputs, "command_in." + axis[0]) >= 0;
+  const bool sampled =
+      FindSignal(loop.inputs, signal_name::CommandIn(def_.bearings[0].name, 0)) >= 0;
   if (!sampled) {
     out.A = Ap;
     out.B.resize(np, naxes);
@@ -375,7 +370,8 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
   out.Ap = Ap;
   Eigen::MatrixXd Bu(np, naxes), Ce(naxes, np);
   for (int j = 0; j < naxes; ++j) {
-    cmd.push_back(FindOrThrow(loop.inputs, "command_in." + axis[j]));
+    cmd.push_back(
+        SignalIndex(loop.inputs, signal_name::CommandIn(def_.bearings[j / 2].name, j % 2)));
     Bu.col(j) = B.col(cmd[j]);
     Ce.row(j) = C.row(ctrl[j]);
     for (int i = 0; i < naxes; ++i)

@@ -100,8 +100,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
     s.imbalance = true;
     Eigen::VectorXcd u = Eigen::VectorXcd::Zero(nu);
     for (const auto& im : imbalance) {
-      const int ix = FindSignal(inputs, fmt::format("force.n{}.x", im.node + 1));
-      const int iy = FindSignal(inputs, fmt::format("force.n{}.y", im.node + 1));
+      const int ix = FindSignal(inputs, signal_name::Force(im.node, 0));
+      const int iy = FindSignal(inputs, signal_name::Force(im.node, 1));
       if (ix < 0 || iy < 0)
         throw std::logic_error("harmonic response: no force input at an imbalance node");
       u(ix) += im.amount * std::polar(1.0, im.phase);
@@ -118,7 +118,7 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
     for (const auto& h : ro.harmonics) {
       Eigen::VectorXcd u = Eigen::VectorXcd::Zero(nu);
       for (int a = 0; a < 2; ++a) {
-        const int i = FindSignal(inputs, fmt::format("runout.{}.{}", b.name, kAxis[a]));
+        const int i = SignalIndex(inputs, signal_name::Runout(b.name, a));
         u(i) = h.amplitude * std::polar(1.0, h.phase - h.order * th[a]);
       }
       s.u[h.order] = u;
@@ -168,8 +168,8 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
       const Actuator act(b.actuator);
       double disp_peak_axis[2] = {0, 0};
       for (int a = 0; a < 2; ++a) {
-        const std::string p = b.name + "." + kAxis[a];
-        const int iv = idx("voltage." + p), ii = idx("current." + p), id = idx("disp." + p);
+        const int iv = idx(signal_name::Voltage(b.name, a)),
+                  ii = idx(signal_name::Current(b.name, a)), id = idx(signal_name::Disp(b.name, a));
         double vpeak = 0, vsq = 0, ipeak = 0, dpeak = 0, vmax = -1;
         int worst = 0;
         for (const auto& [h, y] : total) {
@@ -222,9 +222,9 @@ HarmonicResponseResult HarmonicResponse(const ClosedLoopDefinition& def,
         }
         res.displacement.push_back(dr);
       };
-      orbit_row(b.name, idx("disp." + b.name + ".x"), idx("disp." + b.name + ".y"));
-      orbit_row(b.name + ".rotor", idx(fmt::format("node{}.x", b.rotor_node + 1)),
-                idx(fmt::format("node{}.y", b.rotor_node + 1)));
+      orbit_row(b.name, idx(signal_name::Disp(b.name, 0)), idx(signal_name::Disp(b.name, 1)));
+      orbit_row(b.name + ".rotor", idx(signal_name::Node(b.rotor_node, 0)),
+                idx(signal_name::Node(b.rotor_node, 1)));
     }
   }
   return res;

@@ -40,47 +40,43 @@ Eigen::VectorXd NodeDirection(const ClosedLoopDefinition& def, int plus, int min
 
 std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
                                          const std::vector<int>& force_nodes, ControllerForm form) {
+  namespace sn = signal_name;
   std::vector<SignalInfo> v;
-  for (const char* kind : {"runout", "inject"})
-    for (const auto& b : bearings)
-      for (const char* a : kAxis) {
-        const std::string p = b.name + "." + a;
-        const bool runout = kind[0] == 'r';
-        v.push_back({std::string(kind) + "." + p, runout ? "m" : "V",
-                     p + (runout ? ".sensor" : ".controller")});
-      }
+  for (const auto& b : bearings)
+    for (int a = 0; a < 2; ++a)
+      v.push_back({sn::Runout(b.name, a), "m", sn::Axis(b.name, a) + ".sensor"});
+  for (const auto& b : bearings)
+    for (int a = 0; a < 2; ++a)
+      v.push_back({sn::Inject(b.name, a), "V", sn::Axis(b.name, a) + ".controller"});
   for (int n : force_nodes)
-    for (const char* a : kAxis)
-      v.push_back({fmt::format("force.n{}.{}", n + 1, a), "N", "structure"});
+    for (int a = 0; a < 2; ++a) v.push_back({sn::Force(n, a), "N", "structure"});
   if (form == ControllerForm::kOpen)
     for (const auto& b : bearings)
-      for (const char* a : kAxis) {
-        const std::string p = b.name + "." + a;
-        v.push_back({"command_in." + p, "V", p + ".controller"});
-      }
+      for (int a = 0; a < 2; ++a)
+        v.push_back({sn::CommandIn(b.name, a), "V", sn::Axis(b.name, a) + ".controller"});
   return v;
 }
 
 std::vector<SignalInfo> ClosedLoopOutputs(const std::vector<BearingSpec>& bearings,
                                           const std::vector<int>& output_nodes) {
+  namespace sn = signal_name;
   struct Kind {
-    const char* name;
+    std::string (*name)(const std::string&, int);
     const char* unit;
     const char* block;  // "" = structure
   };
-  const Kind kinds[] = {{"disp", "m", ""},           {"ctrl_in", "V", "controller"},
-                        {"sensor", "V", "sensor"},   {"current", "A", "current"},
-                        {"voltage", "V", "current"}, {"command", "V", "controller"}};
+  const Kind kinds[] = {{sn::Disp, "m", ""},           {sn::CtrlIn, "V", "controller"},
+                        {sn::Sensor, "V", "sensor"},   {sn::Current, "A", "current"},
+                        {sn::Voltage, "V", "current"}, {sn::Command, "V", "controller"}};
   std::vector<SignalInfo> v;
   for (const Kind& k : kinds)
     for (const auto& b : bearings)
-      for (const char* a : kAxis) {
-        const std::string p = b.name + "." + a;
-        v.push_back({std::string(k.name) + "." + p, k.unit,
-                     std::string(k.block).empty() ? "structure" : p + "." + k.block});
-      }
+      for (int a = 0; a < 2; ++a)
+        v.push_back(
+            {k.name(b.name, a), k.unit,
+             std::string(k.block).empty() ? "structure" : sn::Axis(b.name, a) + "." + k.block});
   for (int n : output_nodes)
-    for (const char* a : kAxis) v.push_back({fmt::format("node{}.{}", n + 1, a), "m", "structure"});
+    for (int a = 0; a < 2; ++a) v.push_back({sn::Node(n, a), "m", "structure"});
   return v;
 }
 
@@ -94,6 +90,37 @@ void DefaultSignalNodes(const std::vector<BearingSpec>& bearings, std::vector<in
     add(output_nodes, b.rotor_node);
     add(output_nodes, b.stator_node);
   }
+}
+
+namespace signal_name {
+std::string Axis(const std::string& bearing, int axis) { return bearing + "." + kAxis[axis]; }
+std::string Runout(const std::string& bearing, int axis) { return "runout." + Axis(bearing, axis); }
+std::string Inject(const std::string& bearing, int axis) { return "inject." + Axis(bearing, axis); }
+std::string Force(int node, int axis) { return fmt::format("force.n{}.{}", node + 1, kAxis[axis]); }
+std::string CommandIn(const std::string& bearing, int axis) {
+  return "command_in." + Axis(bearing, axis);
+}
+std::string Disp(const std::string& bearing, int axis) { return "disp." + Axis(bearing, axis); }
+std::string CtrlIn(const std::string& bearing, int axis) {
+  return "ctrl_in." + Axis(bearing, axis);
+}
+std::string Sensor(const std::string& bearing, int axis) { return "sensor." + Axis(bearing, axis); }
+std::string Current(const std::string& bearing, int axis) {
+  return "current." + Axis(bearing, axis);
+}
+std::string Voltage(const std::string& bearing, int axis) {
+  return "voltage." + Axis(bearing, axis);
+}
+std::string Command(const std::string& bearing, int axis) {
+  return "command." + Axis(bearing, axis);
+}
+std::string Node(int node, int axis) { return fmt::format("node{}.{}", node + 1, kAxis[axis]); }
+}  // namespace signal_name
+
+int SignalIndex(const std::vector<SignalInfo>& list, const std::string& name) {
+  const int i = FindSignal(list, name);
+  if (i < 0) throw std::logic_error("closed loop: no signal named " + name);
+  return i;
 }
 
 int FindSignal(const std::vector<SignalInfo>& list, const std::string& name) {
@@ -141,7 +168,9 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
 
   // Per-axis geometry and component models.
   struct AxisData {
-    std::string prefix;
+    std::string bearing;   // the bearing's name
+    int axis = 0;          // 0 x, 1 y
+    std::string prefix;    // signal_name::Axis(bearing, axis)
     Eigen::VectorXd t, s;  // actuator and sensor directions over free DOFs
     double Ki, Ks, R, L, Kpa, Kia, ga, Kb, Gs, ws, we;
     StateSpace aaf, ctrl, amp_delay;  // anti-alias, controller (none when open), amplifier delay
@@ -156,7 +185,9 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     const Amplifier amp(bs.amplifier, act.Resistance(), act.Inductance());
     for (int a = 0; a < 2; ++a) {
       AxisData& d = ax[2 * bi + a];
-      d.prefix = fmt::format("{}.{}", bs.name, kAxis[a]);
+      d.bearing = bs.name;
+      d.axis = a;
+      d.prefix = signal_name::Axis(bs.name, a);
       const double axis_angle = bs.frame_angle + (a == 0 ? 0.0 : 0.5 * 3.14159265358979323846);
       d.t = NodeDirection(def, bs.rotor_node, bs.stator_node, axis_angle);
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
@@ -322,21 +353,22 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     const AxisData& d = ax[j];
     Form f = zero_form();
     f.q = d.t.transpose();
-    add_out({"disp." + d.prefix, "m", "structure"}, f);
+    add_out({signal_name::Disp(d.bearing, d.axis), "m", "structure"}, f);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int j = 0; j < naxes; ++j) {
-    add_out({"ctrl_in." + ax[j].prefix, "V", ax[j].prefix + ".controller"}, e[j]);
+    add_out({signal_name::CtrlIn(ax[j].bearing, ax[j].axis), "V", ax[j].prefix + ".controller"},
+            e[j]);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int j = 0; j < naxes; ++j) {
-    add_out({"sensor." + ax[j].prefix, "V", ax[j].prefix + ".sensor"}, y[j]);
+    add_out({signal_name::Sensor(ax[j].bearing, ax[j].axis), "V", ax[j].prefix + ".sensor"}, y[j]);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int j = 0; j < naxes; ++j) {
     Form f = zero_form();
     f.w(ax[j].ic) = 1.0;
-    add_out({"current." + ax[j].prefix, "A", ax[j].prefix + ".current"}, f);
+    add_out({signal_name::Current(ax[j].bearing, ax[j].axis), "A", ax[j].prefix + ".current"}, f);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int j = 0; j < naxes; ++j) {
@@ -348,11 +380,12 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     f.u = d.Kpa * d.ga * ua_forms[j].u;
     f.w(d.ic) -= d.Kpa;
     f.w(d.z) += d.Kia;
-    add_out({"voltage." + d.prefix, "V", d.prefix + ".current"}, f);
+    add_out({signal_name::Voltage(d.bearing, d.axis), "V", d.prefix + ".current"}, f);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int j = 0; j < naxes; ++j) {
-    add_out({"command." + ax[j].prefix, "V", ax[j].prefix + ".controller"}, u[j]);
+    add_out({signal_name::Command(ax[j].bearing, ax[j].axis), "V", ax[j].prefix + ".controller"},
+            u[j]);
     vrows.push_back(Eigen::RowVectorXd::Zero(nq));
   }
   for (int n : def.output_nodes)
@@ -360,7 +393,7 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       Form f = zero_form();
       const int dof = def.free_index.at(4 * n + a);
       if (dof >= 0) f.q(dof) = 1.0;
-      add_out({fmt::format("node{}.{}", n + 1, kAxis[a]), "m", "structure"}, f);
+      add_out({signal_name::Node(n, a), "m", "structure"}, f);
       vrows.push_back(Eigen::RowVectorXd::Zero(nq));
     }
   // The names are those the study layer validates against (ClosedLoopInputs/Outputs).
@@ -432,6 +465,7 @@ Descriptor ToDescriptor(const ClosedLoopBlocks& b) {
   d.C.setFromTriplets(tc.begin(), tc.end());
   d.D.resize(ny, nu);
   d.D.setFromTriplets(td.begin(), td.end());
+  d.nq = nq;
   for (int i = 0; i < nq; ++i) d.states.push_back({fmt::format("q{}", i), "m or rad", "structure"});
   for (int i = 0; i < nq; ++i)
     d.states.push_back({fmt::format("v{}", i), "m/s or rad/s", "structure"});
@@ -443,9 +477,7 @@ Descriptor ToDescriptor(const ClosedLoopBlocks& b) {
 
 SparseStateSpace ToStateSpace(const Descriptor& d) {
   // E = blkdiag(I, M, I): only the velocity rows need M^-1.
-  const int n = static_cast<int>(d.A.rows());
-  int nq = 0;
-  while (nq < n && d.states[nq].block == "structure" && d.states[nq].name[0] == 'q') ++nq;
+  const int nq = d.nq;
   SparseMatrixD M = d.E.block(nq, nq, nq, nq);
   Eigen::SparseLU<SparseMatrixD> lu;
   lu.compute(M);
@@ -540,12 +572,9 @@ AxisClosure FindClosure(const ClosedLoopDefinition& def, const std::vector<Signa
                         const std::vector<SignalInfo>& outputs) {
   AxisClosure c;
   for (const auto& b : def.bearings)
-    for (const char* a : kAxis) {
-      const std::string p = b.name + "." + a;
-      c.command.push_back(FindSignal(inputs, "command_in." + p));
-      c.ctrl_in.push_back(FindSignal(outputs, "ctrl_in." + p));
-      if (c.command.back() < 0 || c.ctrl_in.back() < 0)
-        throw std::logic_error("closed loop: no command_in/ctrl_in for " + p);
+    for (int a = 0; a < 2; ++a) {
+      c.command.push_back(SignalIndex(inputs, signal_name::CommandIn(b.name, a)));
+      c.ctrl_in.push_back(SignalIndex(outputs, signal_name::CtrlIn(b.name, a)));
     }
   return c;
 }

@@ -138,6 +138,9 @@ std::complex<double> AxisControllerResponse(const ControllerSpec& spec,
 struct Descriptor {
   SparseMatrixD E, A, B, C, D;
   std::vector<SignalInfo> states, inputs, outputs;
+  /// Structural displacement states (states 0..nq-1; their velocities are
+  /// nq..2nq-1, the coil, sensor and controller states follow).
+  int nq = 0;
 };
 Descriptor ToDescriptor(const ClosedLoopBlocks& blocks);
 
@@ -198,6 +201,29 @@ void DefaultSignalNodes(const std::vector<BearingSpec>& bearings, std::vector<in
 
 /// Index of a named input/output; -1 if absent.
 int FindSignal(const std::vector<SignalInfo>& list, const std::string& name);
+
+/// The closed loop's signal names, built here only: ClosedLoopInputs,
+/// ClosedLoopOutputs and the assembly name the signals with these, and every
+/// analysis looks its signals up by them (once, then uses the index). `axis`
+/// is 0 for x, 1 for y; `node` is 0-based (the names are 1-based).
+namespace signal_name {
+/// "<bearing>.<x|y>": the prefix of a bearing axis's signals and blocks.
+std::string Axis(const std::string& bearing, int axis);
+std::string Runout(const std::string& bearing, int axis);     ///< sensor runout input (m)
+std::string Inject(const std::string& bearing, int axis);     ///< controller injection (V)
+std::string Force(int node, int axis);                        ///< "force.n<N>.<x|y>" (N)
+std::string CommandIn(const std::string& bearing, int axis);  ///< open controller input (V)
+std::string Disp(const std::string& bearing, int axis);       ///< rotor minus stator (m)
+std::string CtrlIn(const std::string& bearing, int axis);     ///< controller input (V)
+std::string Sensor(const std::string& bearing, int axis);     ///< sensor output (V)
+std::string Current(const std::string& bearing, int axis);    ///< coil current (A)
+std::string Voltage(const std::string& bearing, int axis);    ///< coil voltage (V)
+std::string Command(const std::string& bearing, int axis);    ///< controller output (V)
+std::string Node(int node, int axis);                         ///< "node<N>.<x|y>" (m)
+}  // namespace signal_name
+
+/// The index of a signal that must exist (std::logic_error naming it otherwise).
+int SignalIndex(const std::vector<SignalInfo>& list, const std::string& name);
 
 }  // namespace ambsynth
 
