@@ -1,4 +1,7 @@
-// ambsynth command line. The only place that catches exceptions.
+// ambsynth command line: the place where exceptions become exit codes.
+// Below it, code catches only to add context and rethrow, to record a failed
+// evaluation of a sweep (which goes on), or to turn a third-party library's
+// error into ours; whatever reaches main is mapped here.
 //
 // Exit codes: 0 success, 1 a requested check failed, 2 bad input, 3 internal error.
 #include <spdlog/sinks/stdout_color_sinks.h>
