@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <vector>
 
+#include "ambsynth/core/errors.h"
 #include "ambsynth/core/smooth_max.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/magnetics/actuator.h"
+#include "ambsynth/study/config_tree.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 #include "ambsynth/system/closed_loop.h"
@@ -139,6 +142,76 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
   if (!res.campbell.points.empty()) m["campbell.modes"] = res.campbell.mode_count;
   for (const ModuleResult& r : res.modules) r.module->AddMetrics(*r.output, &m);
   return m;
+}
+
+std::vector<std::string> MetricNames(const Study& study) {
+  std::set<std::string> n;
+  if (study.closed_loop.enabled)
+    n.insert({"stability.stable", "stability.min_damping_ratio",
+              "stability.spectral_abscissa_max_per_s", "stability.max_stable_freq_hz",
+              "stability.unstable_modes_max", "stability.unstable_speeds", "closed_loop.states",
+              "stability.ks_min_damping_ratio", "stability.ks_abscissa_per_s"});
+  if (study.sensitivity.enabled) n.insert("sensitivity.peak_max");
+  if (study.harmonic_response.enabled) {
+    n.insert({"harmonic.invalid_speeds", "voltage.peak_max_V", "displacement.ratio_max",
+              "current.peak_max_A", "force.demand_ratio_max", "voltage.top_speed_peak_V",
+              "voltage.top_speed_dominant_harmonic"});
+    // The margins need a limit: the amplifier's supply, a current rating.
+    for (const auto& b : study.bearings) {
+      if (b.amplifier.max_voltage > 0) n.insert("voltage.margin_min");
+      if (b.actuator.max_current > 0 || b.amplifier.max_current > 0) n.insert("current.margin_min");
+    }
+  }
+  if (!study.controllers.empty())
+    n.insert({"controller.gain_peak_ratio", "controller.gain_peak_hz"});
+  if (!study.bearings.empty()) {
+    n.insert({"actuator.copper_loss_W", "actuator.bias_flux_T", "actuator.ki_N_per_A",
+              "actuator.ks_N_per_m"});
+    for (const auto& b : study.bearings) {
+      if (b.actuator.saturation_flux_density > 0) n.insert("actuator.bias_flux_ratio");
+      if (std::isfinite(Actuator(b.actuator).LoadCapacity())) n.insert("actuator.load_capacity_N");
+    }
+  }
+  if (study.modal.enabled)
+    for (int k = 1; k <= 12; ++k) n.insert(fmt::format("modal.f{}_hz", k));
+  if (study.campbell.enabled) n.insert("campbell.modes");
+  for (const ModuleAnalysis& m : study.modules)
+    for (auto& name : m.module->MetricNames(*m.options)) n.insert(name);
+  return {n.begin(), n.end()};
+}
+
+void CheckMetricNames(const Study& study) {
+  if (!study.optimize.enabled && !study.fit.enabled) return;
+  const std::vector<std::string> names = MetricNames(study);
+  const auto check = [&](const std::string& metric, const SourceMark& mark, const char* what) {
+    if (std::binary_search(names.begin(), names.end(), metric)) return;
+    // A name missing its unit suffix ("modal.f1" for "modal.f1_hz") first,
+    // then the closest by edit distance.
+    std::string hint;
+    for (const auto& n : names)
+      if (n.size() > metric.size() && n.compare(0, metric.size(), metric) == 0 &&
+          n[metric.size()] == '_') {
+        hint = n;
+        break;
+      }
+    if (hint.empty()) hint = ClosestMatch(metric, names);
+    throw InputError(
+        mark,
+        fmt::format("{}: no metric of that name from this study's analyses{} (the metrics: "
+                    "include/ambsynth/study/metrics.h)",
+                    what, hint.empty() ? std::string() : fmt::format("; did you mean '{}'?", hint)),
+        "metric", metric);
+  };
+  if (study.optimize.enabled) {
+    const OptimizationGoal& g = study.optimize.goal;
+    if (g.terms.empty()) check(g.objective, g.objective_mark, "optimize.objective");
+    for (const auto& t : g.terms) check(t.metric, t.mark, "optimize.objective term");
+    for (const auto& b : g.constraints) check(b.metric, b.mark, "optimize constraint");
+    if (study.optimize.pareto.enabled)
+      check(study.optimize.pareto.metric, study.optimize.pareto.mark, "optimize.pareto");
+  }
+  if (study.fit.enabled)
+    for (const auto& d : study.fit.data) check(d.metric, d.mark, "fit data");
 }
 
 }  // namespace ambsynth

@@ -111,7 +111,7 @@ OptimizationGoal OptimizationGoal::FromJson(const nlohmann::json& o, bool* const
   if (o.contains("terms")) {
     if (!o["terms"].is_array()) throw std::invalid_argument("optimize: 'terms' not a list");
     for (const auto& t : o["terms"])
-      g.terms.push_back({text(t, "metric"), number(t, "weight"), number(t, "scale")});
+      g.terms.push_back({text(t, "metric"), number(t, "weight"), number(t, "scale"), {}});
   }
   *constraints_known = o.contains("constraints");
   if (*constraints_known) {

@@ -13,6 +13,7 @@
 #include "ambsynth/study/bearing_config.h"
 #include "ambsynth/study/config_reader.h"
 #include "ambsynth/study/controller_config.h"
+#include "ambsynth/study/metrics.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/system/closed_loop.h"
 
@@ -743,6 +744,9 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
                      "analyses");
   }
   r.Finish();
+  // Objective, constraint, Pareto and fit metric names against what the
+  // analyses give (a typo would otherwise run every evaluation for nothing).
+  CheckMetricNames(st);
   return st;
 }
 

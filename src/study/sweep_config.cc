@@ -197,12 +197,14 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
     if (ob.Has("metric") == ob.Has("terms"))
       ob.Fail("metric", "give one 'metric' or a weighted sum 'terms' (not both)");
     if (ob.Has("metric")) {
+      o.goal.objective_mark = ob.Node("metric")->mark();
       o.goal.objective = ob.String("metric");
     } else {
       o.goal.objective = "weighted_sum";
       for (const auto& item : RequireSeq(ob.RequiredNode("terms"), "terms").items()) {
         MapReader tr(item, "objective term");
         ObjectiveTerm t;
+        if (const ConfigNode* mn = tr.Node("metric")) t.mark = mn->mark();
         t.metric = tr.String("metric");
         t.weight = tr.Quantity("weight", dim::None(), 1.0);
         t.scale = tr.Quantity("scale", dim::None(), 1.0);
@@ -217,6 +219,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
   if (const ConfigNode* pn = r.Node("pareto")) {
     MapReader pr(*pn, "optimize.pareto");
     o.pareto.enabled = true;
+    if (const ConfigNode* mn = pr.Node("metric")) o.pareto.mark = mn->mark();
     o.pareto.metric = pr.String("metric");
     if (const ConfigNode* vals = pr.Node("values")) {
       for (const auto& x : RequireSeq(*vals, "values").items())
@@ -255,6 +258,7 @@ OptimizeSpec ParseOptimize(const ConfigNode& node) {
       MapReader cr(item, "optimize constraint");
       MetricBound b;
       b.mark = item.mark();
+      if (const ConfigNode* mn = cr.Node("metric")) b.mark = mn->mark();
       b.metric = cr.String("metric");
       b.has_min = cr.Has("min");
       b.has_max = cr.Has("max");

@@ -123,7 +123,7 @@ TEST(OptimizationGoal, ObjectiveAndWeightedSum) {
   g.maximize = true;
   EXPECT_EQ(g.Minimised({{"voltage.peak_max_V", 111.0}}), -111.0);
   g.objective = "weighted_sum";
-  g.terms = {{"a", 2.0, 4.0}, {"b", 1.0, 0.5}};
+  g.terms = {{"a", 2.0, 4.0, {}}, {"b", 1.0, 0.5, {}}};
   EXPECT_DOUBLE_EQ(g.Objective({{"a", 3.0}, {"b", 1.0}}), 2.0 * 3.0 / 4.0 + 1.0 / 0.5);
   EXPECT_TRUE(std::isnan(g.Objective({{"a", 3.0}})));
   EXPECT_EQ(g.ObjectiveName(), "weighted sum");
@@ -132,7 +132,7 @@ TEST(OptimizationGoal, ObjectiveAndWeightedSum) {
 TEST(OptimizationGoal, JsonRoundTrip) {
   OptimizationGoal g = VoltageGoal();
   g.maximize = true;
-  g.terms = {{"a", 2.0, 4.0}};
+  g.terms = {{"a", 2.0, 4.0, {}}};
   g.objective = "weighted_sum";
   bool known = false;
   const OptimizationGoal r = OptimizationGoal::FromJson(g.ToJson(), &known);

@@ -111,6 +111,10 @@ class AnalysisModule {
 
   /// Adds the result's named scalars (study/metrics.h naming: "<area>.<name>").
   virtual void AddMetrics(const AnalysisOutput& /*output*/, MetricMap* /*metrics*/) const {}
+  /// Every name AddMetrics can add for these options (checked at load).
+  virtual std::vector<std::string> MetricNames(const AnalysisOptions& /*options*/) const {
+    return {};
+  }
 
   /// Writes the result's tables into the (staging) run directory `dir` and its
   /// keys into `summary` (summary.json).

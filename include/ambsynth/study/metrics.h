@@ -35,6 +35,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace ambsynth {
 
@@ -43,5 +44,15 @@ struct RunResults;
 
 /// Named metrics of one run of a study's analyses.
 std::map<std::string, double> Metrics(const Study& study, const RunResults& results);
+
+/// Every metric name Metrics() can give for this study's analyses, sorted (a
+/// run may leave some out: those of an unstable loop, of a harmonic response
+/// without a steady state at every speed). Objectives, constraints, Pareto
+/// and fit metrics are checked against it when the study is loaded.
+std::vector<std::string> MetricNames(const Study& study);
+
+/// InputError at the first metric name of the study's optimize or fit block
+/// that MetricNames does not list, with the closest name as a hint.
+void CheckMetricNames(const Study& study);
 
 }  // namespace ambsynth

@@ -50,10 +50,12 @@ struct ObjectiveTerm {
   std::string metric;
   double weight = 1.0;
   double scale = 1.0;
+  SourceMark mark;  ///< of the metric name in the study
 };
 
 struct OptimizationGoal {
   std::string objective;             ///< metric name, or "weighted_sum" with `terms`
+  SourceMark objective_mark;         ///< of the metric name in the study
   std::vector<ObjectiveTerm> terms;  ///< the weighted sum (empty: `objective` alone)
   bool maximize = false;
   std::vector<MetricBound> constraints;

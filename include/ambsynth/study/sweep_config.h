@@ -59,6 +59,7 @@ SweepSpec ParseSweep(const ConfigNode& node);
 struct ParetoSpec {
   bool enabled = false;
   std::string metric;
+  SourceMark mark;  ///< of the metric name
   std::vector<double> values;
 };
 
