@@ -9,7 +9,8 @@ file may be added, except what identifies a run rather than its result:
 - JSON (summary.json, metrics.json, index.json, ...): compared as parsed
   values after removing the keys `run_id`, `started`, `finished`,
   `elapsed_s`, `ambsynth_version`, `ambsynth_revision`, `machine`,
-  `config_hash`, `written_by`, `study_file`, `data_file` (paths and times).
+  `config_hash`, `written_by`, `study_file`, `data_file`, `run_dir` (paths
+  and times).
   Numbers must be equal as written (the outputs print 10 or 17 significant
   digits: a change in the last printed digit is a difference).
 - CSV: compared cell by cell after dropping the columns `seconds`.
@@ -29,7 +30,7 @@ import sys
 IGNORED_KEYS = {
     "run_id", "started", "finished", "elapsed_s", "ambsynth_version",
     "ambsynth_revision", "machine", "config_hash", "written_by", "study_file",
-    "data_file",
+    "data_file", "run_dir",
 }
 IGNORED_FILES = {"report.html", "compare.html", "store.sqlite", "store.sqlite-wal",
                  "store.sqlite-shm", ".lock", ".complete"}

@@ -27,6 +27,7 @@
 #include "ambsynth/core/files.h"
 #include "ambsynth/core/provenance.h"
 #include "ambsynth/core/units.h"
+#include "ambsynth/engine/executor.h"
 #include "ambsynth/engine/fit.h"
 #include "ambsynth/engine/optimize.h"
 #include "ambsynth/engine/progress.h"
@@ -448,41 +449,31 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
   const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
   Progress progress(fmt::format("sweep '{}'", base.name), static_cast<int>(todo.size()), stderr,
                     isatty(fileno(stderr)) != 0);
-  std::atomic<size_t> next{0};
   std::atomic<int> ok{0}, failed{0}, finished{0};
-  std::mutex log_mu;
-  std::exception_ptr store_error;  // a store failure stops the sweep; rethrown after the join
-  auto worker = [&](int wid) {
-    while (!g_stop.load()) {
-      const size_t k = next.fetch_add(1);
-      if (k >= todo.size()) return;
-      const int id = todo[k];
-      StoredEvaluation row;
-      row.eval_id = id;
-      row.worker = wid;
-      Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1,
-               cache.get(), &row);
-      ++(row.ok() ? ok : failed);
-      try {
-        store.Insert(run_id, row);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(log_mu);
-        if (!store_error) store_error = std::current_exception();
-        g_stop.store(true);
-        return;
-      }
-      ++finished;
-      progress.Done(!row.ok());
-    }
-  };
-  std::vector<std::thread> threads;
-  const int jobs = std::max(1, opt.jobs);
+  ThreadExecutor threads(opt.jobs);
+  Executor& executor = opt.executor ? *opt.executor : threads;
   openblas_set_num_threads(1);
-  for (int w = 1; w < jobs; ++w) threads.emplace_back(worker, w);
-  worker(0);
-  for (auto& t : threads) t.join();
+  const auto evaluate = [&](int id, int worker) {
+    StoredEvaluation row;
+    row.eval_id = id;
+    row.worker = worker;
+    Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1,
+             cache.get(), &row);
+    return row;
+  };
+  const auto commit = [&](const StoredEvaluation& row) {
+    ++(row.ok() ? ok : failed);
+    store.Insert(run_id, row);  // a store failure stops the sweep (rethrown by Run)
+    ++finished;
+    progress.Done(!row.ok());
+  };
+  try {
+    executor.Run(todo, evaluate, commit, [] { return g_stop.load(); });
+  } catch (...) {
+    progress.Finish();
+    throw;
+  }
   progress.Finish();
-  if (store_error) std::rethrow_exception(store_error);
   sum.ok = ok;
   sum.failed = failed;
   sum.interrupted = g_stop.load() && finished < static_cast<int>(todo.size());

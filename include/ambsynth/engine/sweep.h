@@ -46,6 +46,7 @@ namespace ambsynth {
 
 struct Study;
 struct RunResults;
+class Executor;
 
 /// The candidates in evaluation order: each a value per variable.
 std::vector<std::vector<double>> SweepCandidates(const SweepSpec& spec);
@@ -56,6 +57,10 @@ struct SweepOptions {
   /// Reuse the structure and the closed-loop modal basis between candidates
   /// (study/runner.h AnalysisCache; results are identical either way).
   bool cache = true;
+  /// Where a sweep's evaluations run (engine/executor.h); null: a
+  /// ThreadExecutor of `jobs` threads. Optimisations and fits evaluate one
+  /// candidate at a time on the calling thread.
+  Executor* executor = nullptr;
 };
 
 struct SweepSummary {
