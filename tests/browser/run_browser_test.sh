@@ -31,9 +31,14 @@ FAST=(--set analyses.closed_loop.speeds.points=5 --set analyses.harmonic_respons
   >/dev/null 2>"$work/log4" || { cat "$work/log4"; exit 1; }
 "$exe" run tests/engine/data/fit_small.yaml --out "$work/fit_small" >/dev/null 2>"$work/log5" ||
   { cat "$work/log5"; exit 1; }
+# The open-loop 137-node flywheel: Campbell, mode shapes and the ucs_map
+# module's figure (its script comes from src/analyses/ucs_map/ucs_map.js).
+"$exe" run studies/flywheel137_openloop.yaml --out "$work/flywheel137_openloop" >/dev/null \
+  2>"$work/log6" || { cat "$work/log6"; exit 1; }
 "$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd28e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
 docs=()
 [ "${AMBSYNTH_UPDATE_DOCS:-0}" = 1 ] && docs=(--docs-shot "$src/docs/report.png")
 node "$src/tests/browser/check_reports.mjs" --artifacts "$artifacts" "${docs[@]}" \
   "$work/flywheel_baseline/report.html" "$work/sweep_small/report.html" "$work/compare.html" \
-  "$work/pareto_small/report.html" "$work/fit_small/report.html"
+  "$work/pareto_small/report.html" "$work/fit_small/report.html" \
+  "$work/flywheel137_openloop/report.html"
