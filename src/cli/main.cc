@@ -10,7 +10,9 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -199,6 +201,28 @@ int ActuatorCommand(const std::string& file, const std::vector<std::string>& set
   return 0;
 }
 
+// --speed of `export`: a bare number is in rpm (the option's unit, as
+// always); a value with a unit is read as any speed in a study ("10000 rpm",
+// "1047 rad/s", "166.7 Hz"). Returns rpm; InputError (exit 2) naming the
+// value otherwise, or when negative.
+double SpeedOption(const std::string& text) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError(SourceMark{"<command line>", 0, 0}, "--speed: " + why, "--speed", text);
+  };
+  char* end = nullptr;
+  double rpm = std::strtod(text.c_str(), &end);
+  const bool bare = !text.empty() && end && *end == '\0';
+  if (!bare) {
+    try {
+      rpm = RadPerSecToRpm(ParseQuantityAs(text, dim::Frequency()));
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+  }
+  if (!std::isfinite(rpm) || rpm < 0) fail("the speed must be a finite number >= 0 (rpm)");
+  return rpm;
+}
+
 int Export(const std::string& file, const std::vector<std::string>& sets, double rpm,
            const std::string& out) {
   const std::string dir = NormaliseOutDir(out);
@@ -288,13 +312,14 @@ int main(int argc, char** argv) {
                    "Supply voltage (V) for the slew-rate limit (default: the amplifier's)")
       ->check(CLI::PositiveNumber);
 
-  double export_rpm = 0.0;
+  std::string export_speed;
   auto* exp =
       app.add_subcommand("export", "Write the closed loop at one speed as Matrix Market files");
   exp->add_option("study", file, "Study YAML file")->required();
-  exp->add_option("--speed", export_rpm, "Spin speed (rpm)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
+  exp->add_option("--speed", export_speed,
+                  "Spin speed: a number in rpm, or with a unit ('10000 rpm', '1047 rad/s', "
+                  "'166.7 Hz')")
+      ->required();
   exp->add_option("--out", out, "Output directory")->required();
   exp->add_option("--set", sets, "Override a scalar: PATH=VALUE (repeatable)");
   exp->add_option("--set-file", set_files,
@@ -331,7 +356,7 @@ int main(int argc, char** argv) {
     if (*validate) return Validate(file, sets);
     if (*run) return Run(file, sets, out, jobs, resume, single);
     if (*actuator) return ActuatorCommand(file, sets, max_voltage);
-    if (*exp) return Export(file, sets, export_rpm, out);
+    if (*exp) return Export(file, sets, SpeedOption(export_speed), out);
     if (*report) return Report(run_dir, out);
     if (*compare) return Compare(candidates, format, out);
   } catch (const InputError& e) {
