@@ -13,19 +13,30 @@ void ThreadExecutor::Run(const std::vector<int>& ids, const Evaluate& evaluate,
   std::atomic<bool> failed{false};
   std::mutex mu;
   std::exception_ptr error;  // the first commit failure; rethrown after the join
+  // The first failure (of a commit or an evaluation) is recorded under the
+  // same lock that serialises the commits, so no commit follows it.
+  const auto record = [&](std::exception_ptr e) {
+    if (!error) error = e;
+    failed.store(true);
+  };
   auto worker = [&](int wid) {
     while (!failed.load() && !stop()) {
       const size_t k = next.fetch_add(1);
       if (k >= ids.size()) return;
+      StoredEvaluation row;
       try {
-        const StoredEvaluation row = evaluate(ids[k], wid);
-        std::lock_guard<std::mutex> lock(mu);
-        if (failed.load()) return;  // another worker's commit failed: store nothing more
-        commit(row);
+        row = evaluate(ids[k], wid);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        failed.store(true);
+        record(std::current_exception());
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      if (failed.load()) return;  // another worker failed: commit nothing more
+      try {
+        commit(row);
+      } catch (...) {
+        record(std::current_exception());
         return;
       }
     }
