@@ -239,10 +239,23 @@ TimeIntegrationStats IntegrateOde(
   std::vector<int> found(std::max(system.roots, 0));
   for (double tout : output_times) {
     if (stop && stop()) break;
-    while (t < tout) {
-      // The next stop: the output time or a breakpoint before it.
-      const bool at_break = next_break < breakpoints.size() && breakpoints[next_break] <= tout;
-      const double target = at_break ? breakpoints[next_break] : tout;
+    // Times closer than `near` are one time (an output k h and a breakpoint
+    // written as the same decimal differ in the last bits; CVODE cannot step
+    // across such a gap).
+    const auto near = [](double a, double b) {
+      return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
+    };
+    while (t < tout && !near(t, tout)) {
+      while (next_break < breakpoints.size() &&
+             (breakpoints[next_break] <= t || near(breakpoints[next_break], t)))
+        ++next_break;
+      // The next stop: the output time or a breakpoint before it (one at the
+      // output time within `near` is taken there).
+      const bool at_break =
+          next_break < breakpoints.size() &&
+          (breakpoints[next_break] <= tout || near(breakpoints[next_break], tout));
+      const double target =
+          at_break && !near(breakpoints[next_break], tout) ? breakpoints[next_break] : tout;
       check(CVodeSetStopTime(s.cvode, target), "CVodeSetStopTime");
       double reached = t;
       const int flag = CVode(s.cvode, target, s.y, &reached, CV_NORMAL);
@@ -259,7 +272,7 @@ TimeIntegrationStats IntegrateOde(
       t = target;
       if (at_break) {
         ++next_break;
-        if (t < t_end) restart(t);
+        if (t < t_end && !near(t, t_end)) restart(t);
       }
     }
     observe(tout, View(s.y, n));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -161,7 +162,7 @@ StateSpace AntiAliasFilter(const DigitalSpec& d) {
   return LowPassBlock(kTwoPi * d.anti_alias_hz, d.anti_alias_order);
 }
 
-StateSpace RealizeController(const ControllerSpec& spec, double omega) {
+std::vector<ControllerBlock> ControllerChain(const ControllerSpec& spec, double omega) {
   CheckController(spec);
   // Parallel P + I + D, acting on e = -y.
   std::optional<StateSpace> pid;
@@ -169,21 +170,72 @@ StateSpace RealizeController(const ControllerSpec& spec, double omega) {
   if (spec.kp != 0) add(ProportionalBlock(spec.kp, spec.tau_p));
   if (spec.kint != 0) add(IntegratorBlock(spec.kint, spec.tau_int));
   if (spec.kd != 0) add(DerivativeBlock(spec.kd, spec.tau_d));
-  StateSpace chain = Negated(*pid);  // CheckController: at least one term
+  std::vector<ControllerBlock> chain;
+  chain.push_back({"pid", Negated(*pid)});  // CheckController: at least one term
   for (size_t i = 0; i < spec.leads.size(); ++i) {
     const LeadSpec& l = spec.leads[i];
-    chain = Series(chain,
-                   l.centre > 0 ? LeadFromCentre(l.centre, l.gain) : LeadBlock(l.kld, l.z0, l.p0));
+    chain.push_back({fmt::format("lead.{}", i), l.centre > 0 ? LeadFromCentre(l.centre, l.gain)
+                                                             : LeadBlock(l.kld, l.z0, l.p0)});
   }
   for (size_t i = 0; i < spec.notches.size(); ++i) {
     const NotchSpec& n = spec.notches[i];
     if (!n.OnAt(omega, spec.min_tracking_frequency)) continue;
-    chain = Series(
-        chain, WithContext(NotchName(n, i), [&] { return NotchBlock(n.CentreAt(omega), n.q); }));
+    chain.push_back({fmt::format("notch.{}", i), WithContext(NotchName(n, i), [&] {
+                       return NotchBlock(n.CentreAt(omega), n.q);
+                     })});
   }
-  if (spec.lowpass > 0) chain = Series(chain, LowPassBlock(spec.lowpass, spec.lowpass_order));
-  if (spec.delay > 0) chain = Series(chain, PadeDelay(spec.delay, spec.delay_order));
+  if (spec.lowpass > 0)
+    chain.push_back({"lowpass", LowPassBlock(spec.lowpass, spec.lowpass_order)});
+  if (spec.delay > 0) chain.push_back({"delay", PadeDelay(spec.delay, spec.delay_order)});
   return chain;
+}
+
+StateSpace RealizeController(const ControllerSpec& spec, double omega) {
+  const std::vector<ControllerBlock> chain = ControllerChain(spec, omega);
+  StateSpace g = chain.front().system;
+  for (size_t k = 1; k < chain.size(); ++k) g = Series(g, chain[k].system);
+  return g;
+}
+
+Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omega_from,
+                                         double omega_to, const Eigen::VectorXd& x, double e) {
+  const std::vector<ControllerBlock> from = ControllerChain(spec, omega_from);
+  const std::vector<ControllerBlock> to = ControllerChain(spec, omega_to);
+  std::map<std::string, Eigen::VectorXd> kept;  // the old states by block
+  Eigen::Index at = 0;
+  for (const ControllerBlock& b : from) {
+    const Eigen::Index k = b.system.states();
+    if (at + k > x.size())
+      throw std::invalid_argument(fmt::format("the controller has {} states at {} rad/s, got {}",
+                                              at + k, omega_from, x.size()));
+    kept[b.label] = x.segment(at, k);
+    at += k;
+  }
+  if (at != x.size())
+    throw std::invalid_argument(
+        fmt::format("the controller has {} states at {} rad/s, got {}", at, omega_from, x.size()));
+  Eigen::Index states = 0;
+  for (const ControllerBlock& b : to) states += b.system.states();
+  Eigen::VectorXd out(states);
+  at = 0;
+  double v = e;  // the signal entering the block
+  for (const ControllerBlock& b : to) {
+    const StateSpace& g = b.system;
+    const Eigen::Index k = g.states();
+    Eigen::VectorXd xb;
+    if (auto it = kept.find(b.label); it != kept.end() && it->second.size() == k) {
+      xb = it->second;
+    } else if (k > 0) {
+      // Switched on: its equilibrium for the constant input v.
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(g.A);
+      xb =
+          lu.isInvertible() ? Eigen::VectorXd(-lu.solve(g.B.col(0) * v)) : Eigen::VectorXd::Zero(k);
+    }
+    if (k > 0) out.segment(at, k) = xb;
+    v = (k > 0 ? g.C.row(0).dot(xb) : 0.0) + g.D(0, 0) * v;
+    at += k;
+  }
+  return out;
 }
 
 Complex ControllerTf(const ControllerSpec& spec, double omega, Complex s) {

@@ -139,6 +139,70 @@ TEST(TimeSimulationModule, AccelerationStepIsCarriedByTheBearings) {
   EXPECT_LT(r.settling_time, 0.3);
 }
 
+// The actuators' nonlinear force (actuator_force: nonlinear). Under a 0.5 gn
+// ground acceleration (the soft PD loop deflects ~93 um of the 0.5 mm gap)
+// the loop settles where the magnets' force law, not its linearisation,
+// carries the rotor: the sum over the y axes of Actuator::Force(r, ic)
+// (k (i0 + ic)^2 / (ge - r cos a)^2 - k (i0 - ic)^2 / (ge + r cos a)^2,
+// evaluated here from the settled displacement and control current) equals
+// m_rotor a to 1e-4 (measured: 4e-6), while the linearised forces
+// Ki ic + Ks r of that state differ from it by more than 1 % (measured:
+// 1.5 %): the nonlinearity is in the loop. The same load on the linear loop
+// deflects the rotor less (the force law's negative stiffness grows with the
+// displacement). At 1 gn this loop is pulled onto the magnet: the run stops
+// where the rotor closes 90 % of the effective gap at an axis (a located
+// root, between two samples), names the axis and keeps the trace to there;
+// the linear loop's 183 um there is not a state the machine can hold.
+TEST(TimeSimulationModule, NonlinearForceCarriesTheLoadByTheMagnetsForceLaw) {
+  const auto run = [](const std::string& law) {
+    return RunAnalyses(LoadStudy(
+        SourcePath(kStudy),
+        {"analyses.time_simulation.inputs.0.signal=acceleration.y",
+         "analyses.time_simulation.inputs.0.step=0.5 gn",
+         "analyses.time_simulation.duration=300 ms", "analyses.time_simulation.output_step=1 ms",
+         "analyses.time_simulation.speed=0 rpm",
+         "analyses.time_simulation.actuator_force=" + law}));
+  };
+  const Study st = LoadStudy(SourcePath(kStudy));
+  const RunResults nl = run("nonlinear"), lin = run("linear");
+  const TimeSimulationOutput& r = Output(nl);
+  const double m_rotor = 7850.0 * kPi * 0.02 * 0.02 * 0.8 + 8.0;
+  double force = 0.0, linearised = 0.0;
+  const Eigen::Index last = r.values.rows() - 1;
+  for (const auto& b : st.bearings) {
+    const Actuator act(b.actuator);
+    const double ic = r.values(last, Column(r, "current." + b.name + ".y"));
+    const double x = r.values(last, Column(r, "disp." + b.name + ".y"));
+    force += act.Force(x, ic);
+    linearised += act.Ki() * ic + act.Ks() * x;
+  }
+  EXPECT_NEAR(force / (0.5 * m_rotor * kGn), 1.0, 1e-4);
+  EXPECT_GT(std::abs(linearised / force - 1.0), 0.01) << linearised << " vs " << force;
+  const TimeSimulationOutput& l = Output(lin);
+  const int c = Column(r, "disp.right.y");
+  EXPECT_GT(std::abs(r.values(last, c)), std::abs(l.values(last, c)));
+  bool noted = false;
+  for (const std::string& n : r.notes) noted |= n.find("nonlinear force") != std::string::npos;
+  EXPECT_TRUE(noted);
+  EXPECT_TRUE(r.pole_contact_axis.empty());
+  // 1 gn: pulled onto the right bearing's lower pole (y: the load is down).
+  const RunResults pulled = RunAnalyses(LoadStudy(
+      SourcePath(kStudy),
+      {"analyses.time_simulation.inputs.0.signal=acceleration.y",
+       "analyses.time_simulation.inputs.0.step=1 gn", "analyses.time_simulation.speed=0 rpm",
+       "analyses.time_simulation.actuator_force=nonlinear"}));
+  const TimeSimulationOutput& p = Output(pulled);
+  EXPECT_EQ(p.pole_contact_axis, "right.y");
+  ASSERT_GE(p.time.size(), 2u);
+  EXPECT_LE(p.time[p.time.size() - 2], p.pole_contact_time);
+  EXPECT_GE(p.time.back(), p.pole_contact_time);
+  EXPECT_LT(p.time.back(), 0.04);  // stopped before the 40 ms duration
+  const double ge = Actuator(st.bearings[1].actuator).effective_gap();
+  const int d = Column(p, "disp.right.y");
+  EXPECT_LT(std::abs(p.values(static_cast<Eigen::Index>(p.time.size()) - 2, d)), 0.9 * ge);
+  EXPECT_GE(std::abs(p.values(static_cast<Eigen::Index>(p.time.size()) - 1, d)), 0.9 * ge);
+}
+
 // Saturation, hand-checked. A 10 V step injected at the left y controller
 // input makes the PD controller ask the amplifier for up to Kpa ga |u| =
 // 51.16 V/A x 0.6 A/V x |u|, far above its 150 V supply (the linear loop's
@@ -348,6 +412,92 @@ TEST(TimeSimulationModule, SlowRunUpConvergesToTheSteadyStateResponse) {
   EXPECT_LT(slow.peak_rpm - slow.steady_peak_rpm, fast.peak_rpm - fast.steady_peak_rpm);
 }
 
+// A speed table across notch schedule switches
+// (tests/analyses/data/time_switch.yaml: n2500 on at 3000 rpm, n2000 off at
+// 4000 rpm, on a shaft that does not spin, so that the structure does not
+// depend on the speed). The loop sits at its static equilibrium under a
+// 200 N load when the speed rises. A notch has unit gain at zero frequency,
+// so the equilibrium is the same with or without it, and a correct transfer
+// of the controller's states (a notch switched on starts at its equilibrium,
+// one switched off is dropped) leaves the rotor at rest: the displacement
+// and the controller's command stay at their static values to the
+// integrator's tolerance (measured: 9e-9 relative). Starting the switched-on
+// notch from zero states instead moves the command by 0.22 and the
+// displacement by 0.0075 of their static values (measured with that mutation
+// when writing this test). The switches are located at
+// the speeds of the table's ramps (3000 rpm at 0.4 + 1000/1500 x 10 ms, 4000
+// rpm at 0.5 + 500/1500 x 10 ms) and change the loop by 2 states per axis.
+TEST(TimeSimulationModule, NotchSwitchesCarryTheLoopAcrossTheSchedule) {
+  const Study st = LoadStudy(SourcePath("tests/analyses/data/time_switch.yaml"));
+  const RunResults res = RunAnalyses(st);
+  const TimeSimulationOutput& r = Output(res);
+  ASSERT_EQ(r.switches.size(), 2u);
+  EXPECT_NEAR(r.switches[0].time, 0.4 + 0.01 / 1.5, 1e-12);
+  EXPECT_NEAR(RadPerSecToRpm(r.switches[0].speed), 3000.0, 1e-9);
+  EXPECT_EQ(r.switches[0].what, "on: n2500");
+  EXPECT_EQ(r.switches[0].states_after, r.switches[0].states_before + 4 * 2);
+  EXPECT_NEAR(r.switches[1].time, 0.5 + 0.005 / 1.5, 1e-12);
+  EXPECT_EQ(r.switches[1].what, "off: n2000");
+  EXPECT_EQ(r.switches[1].states_after, r.switches[1].states_before - 4 * 2);
+  size_t at = 0;
+  while (r.time[at] < 0.4 - 1e-12) ++at;
+  for (const char* name : {"disp.right.y", "command.left.y", "node15.y"}) {
+    const int c = Column(r, name);
+    const double ref = r.values(static_cast<Eigen::Index>(at), c);
+    ASSERT_GT(std::abs(ref), 0.0) << name;
+    double dev = 0.0;
+    for (size_t k = at; k < r.time.size(); ++k)
+      dev = std::max(dev, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref));
+    EXPECT_LT(dev / std::abs(ref), 1e-6) << name << ": static value " << ref;
+  }
+  // The summary records the switches.
+  TempDir dir;
+  const std::string out = dir.path() + "/run";
+  const auto cli =
+      RunCli("run " + SourcePath("tests/analyses/data/time_switch.yaml") + " --out " + out);
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const nlohmann::json sum = nlohmann::json::parse(ReadText(out + "/summary.json"));
+  const auto& sw = sum["time_simulation"]["notch_switches"];
+  ASSERT_EQ(sw.size(), 2u);
+  EXPECT_NEAR(sw[1]["speed_rpm"].get<double>(), 4000.0, 1e-6);
+  EXPECT_EQ(sw[1]["switched"], "off: n2000");
+}
+
+// After the switches the loop is the one the linear analyses take at that
+// speed: the same machine under its sensor runout (1X, 2X and 5X) instead of
+// the load, through the switches by 0.11 s and held at 5000 rpm, settles to
+// the harmonic response at 5000 rpm (notch n2500 on, n2000 off) to 1e-3 of
+// each output's largest line (measured: ~1e-6).
+TEST(TimeSimulationModule, AfterTheSwitchesTheSteadyStateIsTheHarmonicResponse) {
+  const Study st = LoadStudy(SourcePath("tests/analyses/data/time_switch_runout.yaml"));
+  const RunResults res = RunAnalyses(st);
+  const TimeSimulationOutput& r = Output(res);
+  ASSERT_EQ(r.switches.size(), 2u);
+  std::map<std::pair<std::string, int>, std::complex<double>> harmonic;  // (output, h)
+  for (const auto& row : res.harmonic.rows) harmonic[{row.output, row.harmonic}] += row.value;
+  // The lines are referenced to the rotor's angle (the integral of the speed).
+  const size_t n = 480, first = r.time.size() - n - 1;  // 0.12 s: 10 revolutions
+  int compared = 0;
+  for (const char* name : {"disp.left.y", "disp.right.y", "node15.y", "command.left.y"}) {
+    const int c = Column(r, name);
+    double largest = 0.0;
+    for (int h : {1, 2, 5}) largest = std::max(largest, std::abs(harmonic[{name, h}]));
+    ASSERT_GT(largest, 0.0) << name;
+    for (int h : {1, 2, 5}) {
+      std::complex<double> x = 0.0;
+      for (size_t k = first; k < first + n; ++k)
+        x += r.values(static_cast<Eigen::Index>(k), c) *
+             std::polar(1.0, -h * r.profile.Angle(r.time[k]));
+      x *= 2.0 / n;
+      const std::complex<double> ref = harmonic[{name, h}];
+      EXPECT_LT(std::abs(x - ref) / largest, 1e-3)
+          << name << " " << h << "X: time " << x << ", harmonic response " << ref;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 4 * 3);
+}
+
 // Free decay equals the closed-loop eigenvalues. Started in a mode of the
 // analysed loop (`initial.mode`), the response of every output is one damped
 // sinusoid Re(c e^{lambda t}); a second-order linear prediction fitted to the
@@ -497,6 +647,7 @@ TEST(TimeSimulationModule, BadInputIsAnErrorAtTheValue) {
        "'analyses.time_simulation.catcher.clearance=0 mm",
        "clearance"},
       {"analyses.time_simulation.catcher.stiffness=-1e8 N/m", "stiffness"},
+      {"analyses.time_simulation.actuator_force=quadratic", "actuator_force"},
       {"analyses.time_simulation.catcher.stiffness=1e8 N/m' --set "
        "'analyses.time_simulation.catcher.surface=middle",
        "surface"},
@@ -532,15 +683,6 @@ TEST(TimeSimulationModule, BadInputIsAnErrorAtTheValue) {
   EXPECT_NE(r.err.find("exactly one of step"), std::string::npos) << r.err;
   r = RunCli("validate " + with("      - {signal: force.n15.y, step: 1 V}\n"));
   EXPECT_EQ(r.exit_code, 2) << r.err;  // a voltage where a force is driven
-  // A speed profile across a notch schedule switch (the flagship's 6X-13X
-  // notches turn on at 6000 rpm) is refused, naming the notch.
-  const std::string across = dir.Write(
-      "across.yaml", "include: " + SourcePath("studies/flywheel_step_load.yaml") +
-                         "\nanalyses:\n  time_simulation:\n    speed: {from: 5000 rpm, to: 7000 "
-                         "rpm, rate: 1000 rpm/s}\n");
-  r = RunCli("validate " + across);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("notch '6X' switches on near 6000 rpm"), std::string::npos) << r.err;
   // A speed table whose times do not ascend.
   const std::string table = dir.Write(
       "table.yaml", "include: " + base +

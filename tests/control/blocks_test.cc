@@ -373,6 +373,41 @@ TEST(ControllerTest, NotchScheduleFollowsSpeed) {
   EXPECT_EQ(RealizeController(c, 0.5 * c.min_tracking_frequency).states(), base + 2);
 }
 
+// Crossing a notch schedule switch (TransferControllerStates) on the seed's
+// flywheel chain at 8000 rpm, where its 1X notch switches on (L572), with
+// arbitrary states and input: the new states keep every block present on both
+// sides; the switched-on notch starts at its equilibrium for its input, so its
+// states do not move (x' = 0 on them) and, as its gain at zero frequency is 1,
+// the chain's output is the same before and after (bumpless, to rounding);
+// switching it off again restores the original states exactly.
+TEST(ControllerTest, NotchSwitchCarriesTheStatesBumplessly) {
+  const ControllerSpec c = Flywheel002();
+  const double below = 7999.0 * kRpm, above = 8000.0 * kRpm;
+  const StateSpace g0 = RealizeController(c, below), g1 = RealizeController(c, above);
+  ASSERT_EQ(g1.states(), g0.states() + 2);
+  const std::vector<ControllerBlock> chain = ControllerChain(c, above);
+  Eigen::Index at = 0, notch = -1;
+  for (const ControllerBlock& b : chain) {
+    if (b.label == "notch.0") notch = at;
+    at += b.system.states();
+  }
+  ASSERT_EQ(at, g1.states());  // the chain's states are the realisation's
+  ASSERT_GE(notch, 0);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(g0.states(), -1.0, 2.0);
+  const double e = 0.37;
+  const Eigen::VectorXd x1 = TransferControllerStates(c, below, above, x0, e);
+  ASSERT_EQ(x1.size(), g1.states());
+  EXPECT_TRUE(x1.head(notch).isApprox(x0.head(notch)));
+  EXPECT_TRUE(x1.tail(g0.states() - notch).isApprox(x0.tail(g0.states() - notch)));
+  const Eigen::VectorXd rate = g1.A * x1 + g1.B.col(0) * e;
+  EXPECT_LT(rate.segment(notch, 2).norm(), 1e-9 * rate.norm());
+  const double y0 = g0.C.row(0).dot(x0) + g0.D(0, 0) * e;
+  const double y1 = g1.C.row(0).dot(x1) + g1.D(0, 0) * e;
+  EXPECT_NEAR(y1, y0, 1e-12 * std::abs(y0));
+  EXPECT_EQ(TransferControllerStates(c, above, below, x1, e), x0);
+  EXPECT_THROW(TransferControllerStates(c, below, above, x1, e), std::invalid_argument);
+}
+
 TEST(ControllerTest, Flywheel002ChainMatchesFormula) {
   const ControllerSpec c = Flywheel002();
   const double omega = 20000.0 * kRpm;  // 2094.395 rad/s, the operating speed (L543)

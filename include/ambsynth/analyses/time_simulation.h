@@ -77,6 +77,7 @@ struct TimeSimulationOptions : AnalysisOptions {
   bool runout = false;     ///< the study's disturbances.runout at `speed`
   bool voltage_saturation = false;
   bool current_saturation = false;  ///< the amplifier's max_current
+  bool nonlinear_force = false;     ///< the actuators' force law instead of Ki i + Ks x
   CatcherOptions catcher;
   std::vector<std::string> outputs;  ///< closed-loop output names
   double settling_band = 0.05;       ///< fraction of each displacement's peak
@@ -131,8 +132,21 @@ struct TimeSimulationOutput : AnalysisOutput {
   std::vector<CatcherResult> catchers;
   int contact_count = 0;
   double contact_force_peak = 0.0, penetration_peak = 0.0;  ///< N, m (over the catchers)
+  /// Notch schedule switches crossed by the speed profile: the time, speed,
+  /// the loop's state count either side and what switched ("on: 6X, 11X").
+  struct Switch {
+    double time = 0.0, speed = 0.0;  ///< s, rad/s
+    int states_before = 0, states_after = 0;
+    std::string what;
+  };
+  std::vector<Switch> switches;
+  /// With actuator_force: nonlinear, a rotor pulled onto a pole: the axis and
+  /// the located time it closed 90 % of the effective gap (the run stops at
+  /// the next output sample). Empty axis: none.
+  std::string pole_contact_axis;
+  double pole_contact_time = 0.0;
   TimeIntegrationStats stats;
-  int reduced_states = 0, structural_modes = 0;
+  int reduced_states = 0, structural_modes = 0;  ///< reduced_states: at t = 0
   /// With `initial.mode`: the eigenvalue the run starts in (1/s, rad/s).
   double initial_real = 0.0, initial_imag = 0.0;
   double speed = 0.0, duration = 0.0, relative_tolerance = 0.0;  ///< speed: at t = 0

@@ -102,6 +102,28 @@ struct ControllerSpec {
   DigitalSpec digital;  ///< default: analog
 };
 
+/// One block of the chain in series, named by `label`: "pid" (the parallel P + I + D with the
+/// sign e = -y), "lead.<i>", "notch.<i>" (i: the index in `spec`), "lowpass", "delay".
+struct ControllerBlock {
+  std::string label;
+  StateSpace system;
+};
+
+/// The chain at spin speed `omega` as its blocks in series order: the notches on at `omega`
+/// only. RealizeController is their series connection, its states theirs in this order.
+std::vector<ControllerBlock> ControllerChain(const ControllerSpec& spec, double omega);
+
+/// The controller's states after its schedule changes between spin speeds `omega_from` and
+/// `omega_to` (a notch switched on or off), given its states `x` (RealizeController at
+/// `omega_from`) and its input `e` at that instant: a block present at both speeds keeps its
+/// states (a tracking notch whose centre moved included); a block switched on starts at its
+/// equilibrium for the signal it now receives held constant (states -A^-1 B v, output H(0) v:
+/// bumpless for the slowly varying part of the signal, as a filter enabled in steady state);
+/// a block switched off is dropped (the output steps by what it was removing). Throws
+/// std::invalid_argument when `x` does not have the chain's state count at `omega_from`.
+Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omega_from,
+                                         double omega_to, const Eigen::VectorXd& x, double e);
+
 /// The chain realised at spin speed `omega`: input = sensor voltage y (V),
 /// output = amplifier command u (V), including the sign e = -y.
 /// Throws std::invalid_argument("field: why") for invalid parameters. For a digital spec this is

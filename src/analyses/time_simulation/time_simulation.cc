@@ -20,6 +20,7 @@
 //       imbalance: true           # the study's disturbances.imbalance at `speed`
 //       runout: true              # the study's disturbances.runout at `speed`
 //       saturation: {voltage: true, current: true}  # at max_voltage, max_current
+//       actuator_force: nonlinear  # the magnets' force law (default: linear)
 //       catcher: {stiffness: 1e8 N/m, damping: 500 N*s/m, friction: 0.1,
 //                 journal_radius: 25 mm, surface: outer, clearance: 254 um}
 //       outputs: [disp.brg_left.x, voltage.brg_left.x, node40.x]
@@ -42,11 +43,27 @@
 // the last). The loop's matrices are computed at a grid of speeds over the
 // profile's range (`step`, default 1/200 of the range) and taken linearly
 // between them: exact for the gyroscopic and circulatory terms (affine in
-// the speed), O(step^2) for tracking notches. The basis, so the states, is
-// the same at every speed; a notch that switches on or off inside the range
-// would change the controller's states and is refused at load (a run-up
-// across a schedule switch is not simulated yet). Imbalance (U Omega(t)^2)
-// and runout follow the rotor's angle, the integral of the speed.
+// the speed), O(step^2) for tracking notches. The structural basis, so the
+// structural states, is the same at every speed. A notch that switches on or
+// off inside the range (on_from, on_to, a tracking notch's
+// min_tracking_frequency) changes the controller's states: the run is
+// integrated in segments of one schedule, split at the instants the speed
+// crosses a switch speed (exactly, from the profile), each with its own
+// matrices. At a switch the state is carried over: structural, coil, sensor
+// and delay states as they are; each controller block present on both sides
+// keeps its states; a notch switched on starts at its equilibrium for the
+// signal it then receives held constant (control/controller.h
+// TransferControllerStates: its output equals its input for the slowly
+// varying part, so a static load is carried without a bump, as a filter
+// enabled in steady state); a notch switched off is dropped (the command
+// steps by what it was removing, as in a controller that switches its
+// filters). summary.json lists the switches (notch_switches). Imbalance
+// (U Omega(t)^2) and runout follow the rotor's angle, the integral of the
+// speed.
+//
+// Progress: a run that has taken more than 5 s of wall time logs a line at
+// each tenth of its simulated time (simulated time, speed, elapsed and an
+// estimate of the rest).
 //
 // Inputs. Every input of the loop (system/closed_loop.h) can be driven:
 // forces at any node (force.n<N>.x|y, N), sensor runout (runout.<b>.<axis>,
@@ -76,6 +93,21 @@
 // entries are located as roots. The limit acts on the controller's command
 // before the amplifier's delay (the flagship's 12.5 us): the reference
 // inside the loop is that command delayed.
+//
+// Actuator force. By default the actuators' force is the loop's
+// linearisation at the bias point, Ki i + Ks x. With `actuator_force:
+// nonlinear` it is the force law of the two opposed magnets of each axis,
+// k (i0 + i)^2 / (ge - x cos a)^2 - k (i0 - i)^2 / (ge + x cos a)^2
+// (magnetics/actuator.h Actuator::Force; i the control current, or its
+// eddy-current-lagged value where the actuator has an eddy_current_corner,
+// x the rotor-minus-stator displacement along the axis), applied as the
+// difference from the linearisation, so that small motions are the linear
+// loop's. What stays linear: the coils' inductance and back-EMF (the flux
+// linkage's dependence on the gap, L ge / (ge - x cos a), is not modelled)
+// and the coil currents' lower limit at zero (i0 +- i is not clamped;
+// saturation.current keeps |i| <= max_current - bias). A rotor that closes
+// 90 % of the effective gap ends the run with an error naming the axis (the
+// force law is singular at the pole face; catcher bearings stop it first).
 //
 // Catcher bearings. With a `catcher` block every magnetic bearing has a
 // backup bearing at its rotor node, acting between rotor and stator node
@@ -113,8 +145,11 @@
 #include "ambsynth/analyses/time_simulation.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -328,27 +363,6 @@ class TimeSimulationModule final : public AnalysisModule {
         pr.Fail("step",
                 fmt::format("{:.0f} matrices over the range; at most 2000", range / o.speed_step));
       pr.Finish();
-      // The loop's states must be the same over the range: a notch that
-      // switches on or off inside it changes the controller's realisation.
-      for (size_t j = 0; j < study.controllers.size(); ++j)
-        for (const auto& n : study.controllers[j].notches)
-          for (double wv = p.Min(); wv <= p.Max(); wv += o.speed_step / 4)
-            if (n.OnAt(wv, study.controllers[j].min_tracking_frequency) !=
-                n.OnAt(p.Min(), study.controllers[j].min_tracking_frequency)) {
-              pr.Fail(
-                  pr.Has("time") ? "speed" : "to",
-                  fmt::format(
-                      "notch '{}' switches {} near {:.0f} rpm, inside the profile's "
-                      "{:.0f}-{:.0f} rpm: a speed profile across a notch schedule "
-                      "switch is not supported yet (simulate the speeds between "
-                      "switches)",
-                      n.name,
-                      n.OnAt(p.Min(), study.controllers[j].min_tracking_frequency) ? "off" : "on",
-                      RadPerSecToRpm(n.on_from > p.Min() && n.on_from <= p.Max() ? n.on_from
-                                     : n.on_to > p.Min() && n.on_to <= p.Max()   ? n.on_to
-                                                                                 : wv),
-                      RadPerSecToRpm(p.Min()), RadPerSecToRpm(p.Max())));
-            }
       o.speed = p.speeds.front();
     } else {
       o.speed = c.NonNegative("speed", dim::Frequency(), 0.0);
@@ -411,6 +425,8 @@ class TimeSimulationModule final : public AnalysisModule {
     o.runout = c.Bool("runout", false);
     if (o.runout && study.disturbances.runout.empty())
       c.Fail("runout", "the study has no disturbances.runout");
+    o.nonlinear_force =
+        c.Choice("actuator_force", {"linear", "nonlinear"}, "linear") == "nonlinear";
     if (const ConfigNode* s = c.Node("saturation")) {
       MapReader sr(*s, "analyses.time_simulation.saturation");
       o.voltage_saturation = sr.Bool("voltage", false);
@@ -448,12 +464,13 @@ class TimeSimulationModule final : public AnalysisModule {
                                 b.name));
       }
       cr.Finish();
-      // The contact's reaction acts on the stator.
+    }
+    // The contact's and the nonlinear force's reactions act on the stator.
+    if (o.catcher.enabled || o.nonlinear_force)
       for (const auto& b : study.bearings)
         if (b.stator_node >= 0 && std::find(o.force_nodes.begin(), o.force_nodes.end(),
                                             b.stator_node) == o.force_nodes.end())
           o.force_nodes.push_back(b.stator_node);
-    }
     std::vector<std::string> out_names;
     for (const auto& x : ClosedLoopOutputs(study.bearings, {})) out_names.push_back(x.name);
     if (const ConfigNode* os = c.Node("outputs")) {
@@ -576,42 +593,252 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   res.duration = o.duration;
   res.relative_tolerance = o.relative_tolerance;
 
-  // The reduced loop at the speed: x' = A x + B u, y = C x + D u, x_full = T x.
-  // Over a speed profile the matrices at a grid of speeds (the basis, so the
-  // states, are the same at every speed), linear between grid speeds: exact
-  // for the gyroscopic and circulatory terms, which are affine in the speed,
-  // and O(step^2) for tracking notches.
-  Eigen::MatrixXd B, C, D, T;
-  const Eigen::MatrixXd A = solver.ReducedMatrix(o.speed, 0, &B, &C, &D, &T);
-  const ClosedLoopBlocks blocks = AssembleClosedLoop(def, o.speed);
-  std::vector<double> grid = {o.speed};
-  std::vector<Eigen::MatrixXd> As = {A}, Bs = {B}, Cs = {C}, Ds = {D};
+  // The loop is integrated in segments of constant controller schedule: a
+  // notch that switches on or off changes the controller's states, so each
+  // segment has its own state-space model and the state is carried across a
+  // switch (TransferControllerStates). Within a segment the reduced loop is
+  // x' = A x + B u, y = C x + D u, x_full = T x; over a speed profile its
+  // matrices at a grid of speeds (the basis, so the structural states, are
+  // the same at every speed), linear between grid speeds: exact for the
+  // gyroscopic and circulatory terms, which are affine in the speed, and
+  // O(step^2) for tracking notches.
+  const auto schedule = [&](double w) {
+    std::vector<bool> s;
+    for (const ControllerSpec& c : def.controllers)
+      for (const NotchSpec& nt : c.notches) s.push_back(nt.OnAt(w, c.min_tracking_frequency));
+    return s;
+  };
+  std::vector<double> cuts = {0.0};
   if (!o.profile.constant()) {
-    grid.clear();
-    As.clear();
-    Bs.clear();
-    Cs.clear();
-    Ds.clear();
-    const double lo = o.profile.Min(), hi = o.profile.Max();
-    const int steps = std::max(1, static_cast<int>(std::ceil((hi - lo) / o.speed_step - 1e-9)));
+    std::vector<double> switch_speeds;
+    for (const ControllerSpec& c : def.controllers)
+      for (const NotchSpec& nt : c.notches) {
+        if (nt.on_from > 0) switch_speeds.push_back(nt.on_from);
+        if (nt.on_to > 0) switch_speeds.push_back(nt.on_to);
+        if (nt.tracking && c.min_tracking_frequency > 0)
+          switch_speeds.push_back(c.min_tracking_frequency / nt.harmonic);
+      }
+    const SpeedProfile& p = o.profile;
+    for (size_t k = 0; k + 1 < p.times.size(); ++k) {
+      const double v0 = p.speeds[k], v1 = p.speeds[k + 1];
+      if (v0 == v1) continue;
+      for (double sw : switch_speeds)
+        if (sw >= std::min(v0, v1) && sw <= std::max(v0, v1)) {
+          const double t = p.times[k] + (sw - v0) / (v1 - v0) * (p.times[k + 1] - p.times[k]);
+          if (t > 0 && t < o.duration) cuts.push_back(t);
+        }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  }
+  cuts.push_back(o.duration);
+  // Merge neighbours of one schedule (a switch speed touched, not crossed).
+  std::vector<double> bounds = {0.0};
+  for (size_t k = 1; k < cuts.size(); ++k) {
+    const bool last = k + 1 == cuts.size();
+    if (!last && schedule(o.profile.At(0.5 * (cuts[k - 1] + cuts[k]))) ==
+                     schedule(o.profile.At(0.5 * (cuts[k] + cuts[k + 1]))))
+      continue;
+    bounds.push_back(cuts[k]);
+  }
+
+  struct Axis {
+    std::string name;
+    int disp = -1, current = -1, voltage = -1, command = -1, ctrl_in = -1, ic = -1, z = -1;
+    int xc = -1, nxc = 0;  // the controller's states (first index, count)
+    int iforce = -1;       // the state of the current the force follows (ie with eddy currents)
+    double L = 0.0, vmax = 0.0, bias = 0.0, ga = 0.0, kpa = 0.0, imax = 0.0;
+    double Ki = 0.0, Ks = 0.0;
+    int bearing = 0;
+    Eigen::RowVectorXd gap;  // the rotor-minus-stator displacement along the axis
+    Eigen::VectorXd force;   // the state rates of a unit force along the axis on the rotor
+  };
+  // Catcher bearings: per bearing, the rotor-minus-stator displacement and
+  // velocity (global x, y) as rows over the state, and the force inputs of
+  // the contact force on the rotor (its reaction on the stator).
+  struct Catcher {
+    std::string bearing;
+    double clearance = 0.0;
+    Eigen::MatrixXd Tr, Tv;  // 2 x n
+    Eigen::MatrixXd Bf;      // n x 2
+  };
+  struct Segment {
+    double t0 = 0.0, t1 = 0.0, w_mid = 0.0;
+    std::vector<bool> schedule;
+    std::vector<double> grid;
+    std::vector<Eigen::MatrixXd> As, Bs, Cs, Ds;
+    Eigen::MatrixXd T;
+    ClosedLoopBlocks blocks;
+    int n = 0;
+    std::vector<Axis> axes;
+    std::vector<Catcher> catchers;
+    Eigen::VectorXd b_acc[2];
+  };
+  const int m = std::min(solver.retained_modes(), solver.check_modes());
+  // Translational free DOFs (x, y of every node).
+  std::vector<int> trans[2];
+  for (int node = 0; node < def.nodes; ++node)
+    for (int a = 0; a < 2; ++a) {
+      const int dof = def.free_index.at(4 * node + a);
+      if (dof >= 0) trans[a].push_back(dof);
+    }
+  const auto find_state = [](const std::vector<SignalInfo>& list, const std::string& name) {
+    for (size_t k = 0; k < list.size(); ++k)
+      if (list[k].name == name) return static_cast<int>(k);
+    return -1;
+  };
+  // The speed the model of a segment is evaluated at for a speed w of its
+  // range: w itself unless w is a switch speed at the segment's end, where the
+  // schedule is the neighbour's; then w moved into the segment by 1e-9.
+  const auto model_speed = [&](const Segment& s, double w) {
+    if (schedule(w) == s.schedule) return w;
+    const double v = w + std::copysign(1e-9 * std::max(1.0, std::abs(w)), s.w_mid - w);
+    if (schedule(v) != s.schedule)
+      throw std::logic_error(fmt::format(
+          "time_simulation: the notch schedule at {:.6g} rad/s is not its segment's", w));
+    return v;
+  };
+  const auto build = [&](double t0, double t1) {
+    Segment s;
+    s.t0 = t0;
+    s.t1 = t1;
+    s.w_mid = o.profile.At(0.5 * (t0 + t1));
+    s.schedule = schedule(s.w_mid);
+    double lo = std::min(o.profile.At(t0), o.profile.At(t1));
+    double hi = std::max(o.profile.At(t0), o.profile.At(t1));
+    for (size_t k = 0; k < o.profile.times.size(); ++k)
+      if (o.profile.times[k] > t0 && o.profile.times[k] < t1) {
+        lo = std::min(lo, o.profile.speeds[k]);
+        hi = std::max(hi, o.profile.speeds[k]);
+      }
+    const int steps =
+        hi > lo ? std::max(1, static_cast<int>(std::ceil((hi - lo) / o.speed_step - 1e-9))) : 0;
     for (int k = 0; k <= steps; ++k) {
       const double wk = k == steps ? hi : lo + k * (hi - lo) / steps;
       Eigen::MatrixXd Bk, Ck, Dk;
-      As.push_back(solver.ReducedMatrix(wk, 0, &Bk, &Ck, &Dk));
-      if (As.back().rows() != A.rows())
+      s.As.push_back(
+          solver.ReducedMatrix(model_speed(s, wk), 0, &Bk, &Ck, &Dk, k == 0 ? &s.T : nullptr));
+      if (s.As.back().rows() != s.As.front().rows())
         throw std::runtime_error(fmt::format(
             "time_simulation: the loop's state count changes at {:.0f} rpm", RadPerSecToRpm(wk)));
-      Bs.push_back(Bk);
-      Cs.push_back(Ck);
-      Ds.push_back(Dk);
-      grid.push_back(wk);
+      s.Bs.push_back(Bk);
+      s.Cs.push_back(Ck);
+      s.Ds.push_back(Dk);
+      s.grid.push_back(wk);
     }
-  }
-  // Where the speed at t sits in the grid: index k and weight s of k + 1.
+    s.blocks = AssembleClosedLoop(def, model_speed(s, s.grid.front()));
+    s.n = static_cast<int>(s.As.front().rows());
+    const ClosedLoopBlocks& blocks = s.blocks;
+    const int nq = blocks.nq();
+    if (s.Bs.front().cols() != static_cast<Eigen::Index>(blocks.inputs.size()) ||
+        s.Cs.front().rows() != static_cast<Eigen::Index>(blocks.outputs.size()) ||
+        s.n != 2 * m + blocks.nw())
+      throw std::logic_error("time_simulation: reduced model and signal lists disagree");
+    // The inertial load of the ground's acceleration, -M r a, on the modal
+    // states' rates.
+    const Eigen::MatrixXd phi = s.T.block(nq, m, nq, m);  // q' = Phi eta'
+    const Eigen::LLT<Eigen::MatrixXd> mr(phi.transpose() * (blocks.M * phi));
+    for (int a = 0; a < 2; ++a) {
+      Eigen::VectorXd r = Eigen::VectorXd::Zero(nq);
+      for (int dof : trans[a]) r(dof) = 1.0;
+      const Eigen::VectorXd f = -(blocks.M * r);
+      s.b_acc[a] = Eigen::VectorXd::Zero(s.n);
+      s.b_acc[a].segment(m, m) = mr.solve(phi.transpose() * f);
+    }
+    // Per bearing: the rotor-minus-stator displacement and velocity (global
+    // x, y) as rows over the state, and the state rates of a force on the
+    // rotor (its reaction on the stator).
+    std::vector<Catcher> rel;
+    const bool relative = o.catcher.enabled || o.nonlinear_force;
+    for (const BearingSpec& b : def.bearings) {
+      if (!relative) break;
+      Catcher c;
+      c.bearing = b.name;
+      c.clearance = o.catcher.clearance > 0 ? o.catcher.clearance : b.catcher_clearance;
+      c.Tr = Eigen::MatrixXd::Zero(2, s.n);
+      c.Tv = Eigen::MatrixXd::Zero(2, s.n);
+      c.Bf = Eigen::MatrixXd::Zero(s.n, 2);
+      const Eigen::MatrixXd& B = s.Bs.front();
+      for (int a = 0; a < 2; ++a) {
+        const int rd = def.free_index.at(4 * b.rotor_node + a);
+        if (rd >= 0) {
+          c.Tr.row(a) += s.T.row(rd);
+          c.Tv.row(a) += s.T.row(nq + rd);
+        }
+        c.Bf.col(a) += B.col(SignalIndex(blocks.inputs, signal_name::Force(b.rotor_node, a)));
+        if (b.stator_node >= 0) {
+          const int sd = def.free_index.at(4 * b.stator_node + a);
+          if (sd >= 0) {
+            c.Tr.row(a) -= s.T.row(sd);
+            c.Tv.row(a) -= s.T.row(nq + sd);
+          }
+          c.Bf.col(a) -= B.col(SignalIndex(blocks.inputs, signal_name::Force(b.stator_node, a)));
+        }
+      }
+      rel.push_back(c);
+    }
+    // Per bearing axis: its voltage output, current output, coil current
+    // state and inductance (saturation), bias (peak current), controller and
+    // the actuator's force.
+    for (size_t bi = 0; bi < def.bearings.size(); ++bi) {
+      const BearingSpec& b = def.bearings[bi];
+      const Actuator act(b.actuator);
+      for (int a = 0; a < 2; ++a) {
+        Axis x;
+        x.bearing = static_cast<int>(bi);
+        if (relative) {
+          const double angle = b.frame_angle + (a == 0 ? 0.0 : 0.5 * kPi);
+          const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+          x.gap = dir.transpose() * rel[bi].Tr;
+          x.force = rel[bi].Bf * dir;
+        }
+        x.Ki = act.Ki();
+        x.Ks = act.Ks();
+        x.name = signal_name::Axis(b.name, a);
+        x.disp = SignalIndex(blocks.outputs, signal_name::Disp(b.name, a));
+        x.current = SignalIndex(blocks.outputs, signal_name::Current(b.name, a));
+        x.voltage = SignalIndex(blocks.outputs, signal_name::Voltage(b.name, a));
+        x.command = SignalIndex(blocks.outputs, signal_name::Command(b.name, a));
+        x.ctrl_in = SignalIndex(blocks.outputs, signal_name::CtrlIn(b.name, a));
+        x.ic = 2 * m + SignalIndex(blocks.w_states, x.name + ".ic");
+        x.z = 2 * m + SignalIndex(blocks.w_states, x.name + ".current_loop_integral");
+        const int ie = find_state(blocks.w_states, x.name + ".eddy_current");
+        x.iforce = ie >= 0 ? 2 * m + ie : x.ic;
+        x.xc = find_state(blocks.w_states, x.name + ".controller.0");
+        while (x.xc >= 0 &&
+               find_state(blocks.w_states, fmt::format("{}.controller.{}", x.name, x.nxc)) >= 0)
+          ++x.nxc;
+        x.L = act.Inductance();
+        x.vmax = b.amplifier.max_voltage;
+        x.bias = b.actuator.bias_current;
+        const Amplifier amp(b.amplifier, act.Resistance(), act.Inductance());
+        x.ga = amp.gain();
+        x.kpa = amp.LoopGain();
+        x.imax = b.amplifier.max_current - b.actuator.bias_current;  // control current limit
+        s.axes.push_back(x);
+      }
+    }
+    if (o.catcher.enabled) s.catchers = rel;
+    return s;
+  };
+  Segment seg = build(bounds[0], bounds[1]);
+  const Segment* S = &seg;  // the segment being integrated
+  const ClosedLoopBlocks& blocks0 = seg.blocks;
+  const std::vector<SignalInfo> inputs = blocks0.inputs, outputs = blocks0.outputs;
+  res.reduced_states = seg.n;
+  res.structural_modes = m;
+  const int nu = static_cast<int>(inputs.size());
+  const int na = static_cast<int>(seg.axes.size());
+  const int nc = static_cast<int>(seg.catchers.size());
+
+  // Where the speed at t sits in the segment's grid: index k and weight s of k + 1.
   int gk = 0;
   double gs = 0.0, wt = o.speed;
   const auto locate = [&](double t) {
     wt = o.profile.At(t);
+    gk = 0;
+    gs = 0.0;
+    const std::vector<double>& grid = S->grid;
     if (grid.size() == 1) return;
     const double h = (grid.back() - grid.front()) / static_cast<double>(grid.size() - 1);
     gk =
@@ -635,36 +862,6 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     if (gs > 0) r += gs * (M[gk + 1].row(row) - r);
     return r;
   };
-  const int n = static_cast<int>(A.rows());
-  const int m = std::min(solver.retained_modes(), solver.check_modes());
-  const int nq = blocks.nq();
-  const std::vector<SignalInfo>& inputs = blocks.inputs;
-  const std::vector<SignalInfo>& outputs = blocks.outputs;
-  if (B.cols() != static_cast<Eigen::Index>(inputs.size()) ||
-      C.rows() != static_cast<Eigen::Index>(outputs.size()) || n != 2 * m + blocks.nw())
-    throw std::logic_error("time_simulation: reduced model and signal lists disagree");
-  res.reduced_states = n;
-  res.structural_modes = m;
-  const int nu = static_cast<int>(inputs.size());
-
-  // Translational free DOFs (x, y of every node) and the inertial load of the
-  // ground's acceleration, -M r a, on the modal states' rates.
-  std::vector<int> trans[2];
-  for (int node = 0; node < def.nodes; ++node)
-    for (int a = 0; a < 2; ++a) {
-      const int dof = def.free_index.at(4 * node + a);
-      if (dof >= 0) trans[a].push_back(dof);
-    }
-  const Eigen::MatrixXd phi = T.block(nq, m, nq, m);  // q' = Phi eta'
-  const Eigen::LLT<Eigen::MatrixXd> mr(phi.transpose() * (blocks.M * phi));
-  Eigen::VectorXd b_acc[2];
-  for (int a = 0; a < 2; ++a) {
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(nq);
-    for (int dof : trans[a]) r(dof) = 1.0;
-    const Eigen::VectorXd f = -(blocks.M * r);
-    b_acc[a] = Eigen::VectorXd::Zero(n);
-    b_acc[a].segment(m, m) = mr.solve(phi.transpose() * f);
-  }
 
   // Inputs as functions of time.
   struct Driven {
@@ -685,6 +882,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     for (double b : d.f.Breakpoints()) breaks.push_back(b);
     driven.push_back(d);
   }
+  for (double t : o.profile.times) breaks.push_back(t);  // the profile's corners
   // amplitude (x Omega^2 for imbalance) cos(order phi(t) + phase), phi the
   // rotor's angle (Omega t at a constant speed).
   const std::vector<DisturbanceLine> harmonics = DisturbanceLines(
@@ -711,85 +909,18 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     }
   };
 
-  // Per bearing axis: its voltage output, current output, coil current state
-  // and inductance (saturation), and bias (peak current).
-  struct Axis {
-    std::string name;
-    int disp = -1, current = -1, voltage = -1, command = -1, ic = -1, z = -1;
-    double L = 0.0, vmax = 0.0, bias = 0.0, ga = 0.0, kpa = 0.0, imax = 0.0;
-  };
-  std::vector<Axis> axes;
-  for (const BearingSpec& b : def.bearings) {
-    const Actuator act(b.actuator);
-    for (int a = 0; a < 2; ++a) {
-      Axis x;
-      x.name = signal_name::Axis(b.name, a);
-      x.disp = SignalIndex(outputs, signal_name::Disp(b.name, a));
-      x.current = SignalIndex(outputs, signal_name::Current(b.name, a));
-      x.voltage = SignalIndex(outputs, signal_name::Voltage(b.name, a));
-      x.command = SignalIndex(outputs, signal_name::Command(b.name, a));
-      x.ic = 2 * m + SignalIndex(blocks.w_states, x.name + ".ic");
-      x.z = 2 * m + SignalIndex(blocks.w_states, x.name + ".current_loop_integral");
-      x.L = act.Inductance();
-      x.vmax = b.amplifier.max_voltage;
-      x.bias = b.actuator.bias_current;
-      const Amplifier amp(b.amplifier, act.Resistance(), act.Inductance());
-      x.ga = amp.gain();
-      x.kpa = amp.LoopGain();
-      x.imax = b.amplifier.max_current - b.actuator.bias_current;  // control current limit
-      axes.push_back(x);
-    }
-  }
-  const int na = static_cast<int>(axes.size());
   const bool clip = o.voltage_saturation, limit = o.current_saturation;
   // The current loop's reference ga u of axis j (A).
   const auto reference = [&](int j, const Eigen::VectorXd& x) {
-    return axes[j].ga * (lerp_row(Cs, axes[j].command, x) + lerp_row(Ds, axes[j].command, u));
+    const Axis& a = S->axes[j];
+    return a.ga * (lerp_row(S->Cs, a.command, x) + lerp_row(S->Ds, a.command, u));
   };
   // The coil voltage of axis j (input_at(t) first: it sets u and the speed).
   const auto voltage = [&](int j, const Eigen::VectorXd& x) {
-    return lerp_row(Cs, axes[j].voltage, x) + lerp_row(Ds, axes[j].voltage, u);
+    const Axis& a = S->axes[j];
+    return lerp_row(S->Cs, a.voltage, x) + lerp_row(S->Ds, a.voltage, u);
   };
 
-  // Catcher bearings: per bearing, the rotor-minus-stator displacement and
-  // velocity (global x, y) as rows over the state, and the force inputs of
-  // the contact force on the rotor (its reaction on the stator).
-  struct Catcher {
-    std::string bearing;
-    double clearance = 0.0;
-    Eigen::MatrixXd Tr, Tv;  // 2 x n
-    Eigen::MatrixXd Bf;      // n x 2
-    bool in_contact = false;
-    double since = 0.0;
-  };
-  std::vector<Catcher> catchers;
-  if (o.catcher.enabled)
-    for (const BearingSpec& b : def.bearings) {
-      Catcher c;
-      c.bearing = b.name;
-      c.clearance = o.catcher.clearance > 0 ? o.catcher.clearance : b.catcher_clearance;
-      c.Tr = Eigen::MatrixXd::Zero(2, n);
-      c.Tv = Eigen::MatrixXd::Zero(2, n);
-      c.Bf = Eigen::MatrixXd::Zero(n, 2);
-      for (int a = 0; a < 2; ++a) {
-        const int rd = def.free_index.at(4 * b.rotor_node + a);
-        if (rd >= 0) {
-          c.Tr.row(a) += T.row(rd);
-          c.Tv.row(a) += T.row(nq + rd);
-        }
-        c.Bf.col(a) += B.col(SignalIndex(inputs, signal_name::Force(b.rotor_node, a)));
-        if (b.stator_node >= 0) {
-          const int sd = def.free_index.at(4 * b.stator_node + a);
-          if (sd >= 0) {
-            c.Tr.row(a) -= T.row(sd);
-            c.Tv.row(a) -= T.row(nq + sd);
-          }
-          c.Bf.col(a) -= B.col(SignalIndex(inputs, signal_name::Force(b.stator_node, a)));
-        }
-      }
-      catchers.push_back(c);
-    }
-  const int nc = static_cast<int>(catchers.size());
   const CatcherOptions& co = o.catcher;
   // The contact force on the rotor (N, global x, y) at relative displacement
   // r and velocity v, and its normal part Fn: Hertz-free linear contact,
@@ -811,48 +942,72 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     return -fn * nv - co.friction * fn * std::tanh(slip / 1e-3) * tv;
   };
 
+  // The actuator's nonlinear force (actuator_force: nonlinear): the force of
+  // the two opposed magnets, k (i0 +- i)^2 / (ge -+ x cos a)^2
+  // (magnetics/actuator.h Actuator::Force), in place of its linearisation
+  // Ki i + Ks x, which the loop's matrices carry: the difference is applied
+  // as a force along the axis on the rotor (its reaction on the stator).
+  std::vector<Actuator> actuators;
+  for (const BearingSpec& b : def.bearings) actuators.emplace_back(b.actuator);
+  const bool nonlinear = o.nonlinear_force;
+  // The run stops where a rotor closes kPoleStop of an axis's effective gap
+  // (a located root); trial steps beyond it see the force at 0.95 of the gap.
+  constexpr double kPoleStop = 0.9;
+  const auto force_gap = [&](const Axis& a, const Eigen::VectorXd& x) {
+    const double ge = actuators[a.bearing].effective_gap();
+    return std::clamp(a.gap.dot(x), -0.95 * ge, 0.95 * ge);
+  };
+  bool halt = false;
+  const auto force_excess = [&](const Axis& a, double g, double i) {
+    return actuators[a.bearing].Force(g, i) - a.Ki * i - a.Ks * g;
+  };
+
   OdeSystem sys;
-  sys.size = n;
   sys.rhs = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd* xdot) {
     input_at(t);
-    *xdot = lerp_mul(As, x) + lerp_mul(Bs, u) + b_acc[0] * acc[0] + b_acc[1] * acc[1];
+    *xdot = lerp_mul(S->As, x) + lerp_mul(S->Bs, u) + S->b_acc[0] * acc[0] + S->b_acc[1] * acc[1];
     if (clip)
       for (int j = 0; j < na; ++j) {
+        const Axis& a = S->axes[j];
         const double v = voltage(j, x);
-        const double s = std::clamp(v, -axes[j].vmax, axes[j].vmax);
-        if (s != v) (*xdot)(axes[j].ic) += (s - v) / axes[j].L;
+        const double s = std::clamp(v, -a.vmax, a.vmax);
+        if (s != v) (*xdot)(a.ic) += (s - v) / a.L;
       }
     if (limit)
       for (int j = 0; j < na; ++j) {
+        const Axis& a = S->axes[j];
         const double r = reference(j, x);
-        const double dr = std::clamp(r, -axes[j].imax, axes[j].imax) - r;
+        const double dr = std::clamp(r, -a.imax, a.imax) - r;
         if (dr != 0.0) {
-          (*xdot)(axes[j].ic) += axes[j].kpa * dr / axes[j].L;
-          (*xdot)(axes[j].z) += dr;
+          (*xdot)(a.ic) += a.kpa * dr / a.L;
+          (*xdot)(a.z) += dr;
         }
       }
-    for (const Catcher& c : catchers) {
+    for (const Catcher& c : S->catchers) {
       const Eigen::Vector2d f = contact(c, c.Tr * x, c.Tv * x, nullptr);
       if (f(0) != 0.0 || f(1) != 0.0) *xdot += c.Bf * f;
     }
+    if (nonlinear)
+      for (const Axis& a : S->axes)
+        *xdot += a.force * force_excess(a, force_gap(a, x), x(a.iforce));
   };
   sys.jacobian = [&](double t, const Eigen::VectorXd& x, Eigen::MatrixXd* J) {
     input_at(t);
-    *J = As[gk];
-    if (gs > 0) *J += gs * (As[gk + 1] - As[gk]);
+    *J = S->As[gk];
+    if (gs > 0) *J += gs * (S->As[gk + 1] - S->As[gk]);
     for (int j = 0; j < na; ++j) {
-      if (clip && std::abs(voltage(j, x)) > axes[j].vmax)
-        J->row(axes[j].ic) -= row_at(Cs, axes[j].voltage) / axes[j].L;
-      if (limit && std::abs(reference(j, x)) > axes[j].imax) {
-        const Eigen::RowVectorXd dr = -axes[j].ga * row_at(Cs, axes[j].command);
-        J->row(axes[j].ic) += axes[j].kpa * dr / axes[j].L;
-        J->row(axes[j].z) += dr;
+      const Axis& a = S->axes[j];
+      if (clip && std::abs(voltage(j, x)) > a.vmax) J->row(a.ic) -= row_at(S->Cs, a.voltage) / a.L;
+      if (limit && std::abs(reference(j, x)) > a.imax) {
+        const Eigen::RowVectorXd dr = -a.ga * row_at(S->Cs, a.command);
+        J->row(a.ic) += a.kpa * dr / a.L;
+        J->row(a.z) += dr;
       }
     }
     // Contact: the force's derivative in (r, v) by central differences (the
     // force law is cheap and 4-dimensional), then the rank-2 update
     // Bf dF/d(r, v) [Tr; Tv].
-    for (const Catcher& c : catchers) {
+    for (const Catcher& c : S->catchers) {
       const Eigen::Vector2d r = c.Tr * x, v = c.Tv * x;
       if (!(r.norm() > c.clearance)) continue;
       Eigen::Matrix<double, 2, 4> dF;
@@ -868,33 +1023,49 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         }
         dF.col(k) = (contact(c, rp, vp, nullptr) - contact(c, rm, vm, nullptr)) / (2 * h);
       }
-      Eigen::MatrixXd S(4, n);
-      S << c.Tr, c.Tv;
-      *J += c.Bf * (dF * S);
+      Eigen::MatrixXd Sm(4, S->n);
+      Sm << c.Tr, c.Tv;
+      *J += c.Bf * (dF * Sm);
     }
+    // The nonlinear force's excess: its slopes in the gap and the current by
+    // central differences (relative steps 1e-6; error ~1e-12 of the slope).
+    if (nonlinear)
+      for (const Axis& a : S->axes) {
+        const double g = force_gap(a, x), i = x(a.iforce);
+        const double hg = 1e-6 * actuators[a.bearing].effective_gap(), hi = 1e-6 * a.bias;
+        const double dg = (force_excess(a, g + hg, i) - force_excess(a, g - hg, i)) / (2 * hg);
+        const double di = (force_excess(a, g, i + hi) - force_excess(a, g, i - hi)) / (2 * hi);
+        J->noalias() += a.force * (dg * a.gap);
+        J->col(a.iforce) += di * a.force;
+      }
   };
   std::vector<double> entered(na, -1.0);
   res.axes.clear();
-  for (const Axis& x : axes) res.axes.push_back(x.name);
+  for (const Axis& x : seg.axes) res.axes.push_back(x.name);
   res.saturation_time.assign(na, 0.0);
   res.saturation_modelled = clip;
   res.catchers_modelled = nc > 0;
-  for (const Catcher& c : catchers) res.catchers.push_back({c.bearing, c.clearance});
+  for (const Catcher& c : seg.catchers) res.catchers.push_back({c.bearing, c.clearance});
+  std::vector<bool> in_contact(nc, false);
+  std::vector<double> contact_since(nc, 0.0);
   std::vector<double> limited(na, -1.0);
   res.current_limit_time.assign(na, 0.0);
   res.current_limit_first.assign(na, -1.0);
   res.current_limit_modelled = limit;
-  const int nr = (clip ? na : 0) + (limit ? na : 0) + nc;
+  const int nr = (clip ? na : 0) + (limit ? na : 0) + nc + (nonlinear ? na : 0);
   if (nr > 0) {
     sys.roots = nr;
     sys.root_functions = [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd* g) {
       input_at(t);
       int k = 0;
       if (clip)
-        for (int j = 0; j < na; ++j) (*g)(k++) = std::abs(voltage(j, x)) - axes[j].vmax;
+        for (int j = 0; j < na; ++j) (*g)(k++) = std::abs(voltage(j, x)) - S->axes[j].vmax;
       if (limit)
-        for (int j = 0; j < na; ++j) (*g)(k++) = std::abs(reference(j, x)) - axes[j].imax;
-      for (const Catcher& c : catchers) (*g)(k++) = (c.Tr * x).norm() - c.clearance;
+        for (int j = 0; j < na; ++j) (*g)(k++) = std::abs(reference(j, x)) - S->axes[j].imax;
+      for (const Catcher& c : S->catchers) (*g)(k++) = (c.Tr * x).norm() - c.clearance;
+      if (nonlinear)
+        for (const Axis& a : S->axes)
+          (*g)(k++) = std::abs(a.gap.dot(x)) - kPoleStop * actuators[a.bearing].effective_gap();
     };
     sys.on_root = [&](double t, const Eigen::VectorXd&, const std::vector<int>& crossed) {
       int k = 0;
@@ -920,18 +1091,24 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
           }
         }
       for (int b = 0; b < nc; ++b, ++k) {
-        Catcher& c = catchers[b];
-        if (crossed[k] > 0 && !c.in_contact) {
-          c.in_contact = true;
-          c.since = t;
+        if (crossed[k] > 0 && !in_contact[b]) {
+          in_contact[b] = true;
+          contact_since[b] = t;
           ++res.catchers[b].touchdowns;
           if (res.catchers[b].first_touchdown < 0) res.catchers[b].first_touchdown = t;
-        } else if (crossed[k] < 0 && c.in_contact) {
-          c.in_contact = false;
-          res.catchers[b].contact_time += t - c.since;
+        } else if (crossed[k] < 0 && in_contact[b]) {
+          in_contact[b] = false;
+          res.catchers[b].contact_time += t - contact_since[b];
           ++res.catchers[b].separations;
         }
       }
+      if (nonlinear)
+        for (int a = 0; a < na; ++a, ++k)
+          if (crossed[k] > 0 && !halt) {
+            halt = true;
+            res.pole_contact_time = t;
+            res.pole_contact_axis = S->axes[a].name;
+          }
     };
   }
 
@@ -940,15 +1117,18 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   TimeIntegrationOptions io;
   io.relative_tolerance = o.relative_tolerance;
   io.max_order = o.max_order;
-  io.absolute_tolerance = Eigen::VectorXd::Constant(n, o.state_tolerance);
-  for (int k = 0; k < m; ++k) {
-    double a = 0.0;  // largest |Phi_ik| / S_k over the translations
-    for (int dir = 0; dir < 2; ++dir)
-      for (int dof : trans[dir]) a = std::max(a, std::abs(T(dof, k)));
-    const double tol = a > 0 ? o.displacement_tolerance / a : o.displacement_tolerance;
-    io.absolute_tolerance(k) = tol;
-    io.absolute_tolerance(m + k) = tol;  // eta' = S_k (S eta)-scale: the same tolerance
-  }
+  const auto tolerances = [&](const Segment& s) {
+    Eigen::VectorXd atol = Eigen::VectorXd::Constant(s.n, o.state_tolerance);
+    for (int k = 0; k < m; ++k) {
+      double a = 0.0;  // largest |Phi_ik| / S_k over the translations
+      for (int dir = 0; dir < 2; ++dir)
+        for (int dof : trans[dir]) a = std::max(a, std::abs(s.T(dof, k)));
+      const double tol = a > 0 ? o.displacement_tolerance / a : o.displacement_tolerance;
+      atol(k) = tol;
+      atol(m + k) = tol;  // eta' = S_k (S eta)-scale: the same tolerance
+    }
+    return atol;
+  };
 
   std::vector<int> out_index;
   for (const std::string& name : o.outputs) {
@@ -956,7 +1136,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     res.names.push_back(name);
     res.units.push_back(outputs[out_index.back()].unit);
   }
-  for (const Catcher& c : catchers) {  // the contact's normal force, after the outputs
+  for (const Catcher& c : seg.catchers) {  // the contact's normal force, after the outputs
     res.names.push_back("contact." + c.bearing);
     res.units.push_back("N");
   }
@@ -971,15 +1151,16 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   Eigen::VectorXd y(outputs.size());
   const auto observe = [&](double t, const Eigen::VectorXd& x) {
     input_at(t);
-    y = lerp_mul(Cs, x) + lerp_mul(Ds, u);
+    y = lerp_mul(S->Cs, x) + lerp_mul(S->Ds, u);
     if (clip)
       for (int j = 0; j < na; ++j)
-        y(axes[j].voltage) = std::clamp(y(axes[j].voltage), -axes[j].vmax, axes[j].vmax);
+        y(S->axes[j].voltage) =
+            std::clamp(y(S->axes[j].voltage), -S->axes[j].vmax, S->axes[j].vmax);
     res.time.push_back(t);
     Eigen::VectorXd row(out_index.size() + nc);
     for (size_t k = 0; k < out_index.size(); ++k) row(k) = y(out_index[k]);
     for (int b = 0; b < nc; ++b) {
-      const Catcher& c = catchers[b];
+      const Catcher& c = S->catchers[b];
       const Eigen::Vector2d r = c.Tr * x;
       double fn = 0.0;
       contact(c, r, c.Tv * x, &fn);
@@ -990,15 +1171,18 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     }
     rows.push_back(row);
     for (int j = 0; j < na; ++j) {
-      disp[j].push_back(y(axes[j].disp));
-      res.voltage_peak = std::max(res.voltage_peak, std::abs(y(axes[j].voltage)));
-      res.current_peak = std::max(res.current_peak, axes[j].bias + std::abs(y(axes[j].current)));
+      const Axis& a = S->axes[j];
+      disp[j].push_back(y(a.disp));
+      res.voltage_peak = std::max(res.voltage_peak, std::abs(y(a.voltage)));
+      res.current_peak = std::max(res.current_peak, a.bias + std::abs(y(a.current)));
     }
   };
+  const int n = seg.n;
+  const Eigen::MatrixXd& T = seg.T;
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
   if (o.initial_mode_hz > 0) {
     // A free decay: the analysed loop's mode nearest the requested frequency.
-    const GeneralEigenResult e = GeneralEigen(As.front());
+    const GeneralEigenResult e = GeneralEigen(seg.As.front());
     if (e.info != 0) throw std::runtime_error("time_simulation: eigen-decomposition failed");
     int best = -1;
     for (int k = 0; k < n; ++k) {
@@ -1022,15 +1206,129 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         fmt::format("free decay from the loop's mode at {:.6g} Hz, damping ratio {:.4g}",
                     res.initial_imag / (2 * kPi), -res.initial_real / std::abs(e.values(best))));
   }
-  res.stats = IntegrateOde(sys, 0.0, x0, times, breaks, io, observe);
+  // Integrate segment by segment; at a schedule switch the state is carried
+  // into the next segment's model: the structural and the coil, sensor and
+  // delay states by name, each controller's states by its blocks
+  // (TransferControllerStates, at the controller input of that instant).
+  const auto carry = [&](const Segment& from, const Segment& to, double t,
+                         const Eigen::VectorXd& x) {
+    Eigen::VectorXd xn = Eigen::VectorXd::Zero(to.n);
+    xn.head(2 * m) = x.head(2 * m);
+    for (size_t k = 0; k < to.blocks.w_states.size(); ++k) {
+      const std::string& name = to.blocks.w_states[k].name;
+      if (name.find(".controller.") != std::string::npos) continue;
+      const int old = find_state(from.blocks.w_states, name);
+      if (old < 0)
+        throw std::logic_error("time_simulation: state " + name + " appears at a notch switch");
+      xn(2 * m + static_cast<int>(k)) = x(2 * m + old);
+    }
+    const Segment* keep = S;
+    S = &from;
+    input_at(t);
+    const Eigen::VectorXd yo = lerp_mul(from.Cs, x) + lerp_mul(from.Ds, u);
+    S = keep;
+    const double w = o.profile.At(t);
+    for (int j = 0; j < na; ++j) {
+      const Axis &a = from.axes[j], &b = to.axes[j];
+      const Eigen::VectorXd xc =
+          a.nxc > 0 ? Eigen::VectorXd(x.segment(2 * m + a.xc, a.nxc)) : Eigen::VectorXd();
+      const Eigen::VectorXd xcn =
+          TransferControllerStates(DelayModelController(def.controllers[j]), model_speed(from, w),
+                                   model_speed(to, w), xc, yo(a.ctrl_in));
+      if (xcn.size() != b.nxc)
+        throw std::logic_error("time_simulation: controller states disagree at a notch switch");
+      if (b.nxc > 0) xn.segment(2 * m + b.xc, b.nxc) = xcn;
+    }
+    return xn;
+  };
+  // Progress of long runs: a line at each tenth of the simulated time once
+  // the run has taken 5 s of wall time.
+  const auto wall0 = std::chrono::steady_clock::now();
+  int decile = 0;
+  Eigen::VectorXd x = x0;
+  for (size_t si = 0; si + 1 < bounds.size(); ++si) {
+    const double t0 = bounds[si], t1 = bounds[si + 1];
+    std::vector<double> ts;
+    for (double t : times)
+      if (t > t0 && t <= t1) ts.push_back(t);
+    const bool extra = ts.empty() || ts.back() < t1;  // the switch is not an output time
+    if (extra) ts.push_back(t1);
+    Eigen::VectorXd x_end = x;
+    sys.size = S->n;
+    io.absolute_tolerance = tolerances(*S);
+    const TimeIntegrationStats st = IntegrateOde(
+        sys, t0, x, ts, breaks, io,
+        [&](double t, const Eigen::VectorXd& xs) {
+          if (t == t1) x_end = xs;
+          if ((t == t0 && si > 0) || (t == t1 && extra)) return;
+          observe(t, xs);
+          const int d = static_cast<int>(10.0 * t / o.duration);
+          if (d > decile && d < 10) {
+            decile = d;
+            const double wall =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+            if (wall > 5.0)
+              spdlog::info(
+                  "time_simulation: {:.4g} of {:.4g} s simulated ({} %) at {:.0f} rpm, {:.0f} s "
+                  "elapsed, about {:.0f} s to go",
+                  t, o.duration, 10 * d, RadPerSecToRpm(wt), wall, wall * (o.duration - t) / t);
+          }
+        },
+        [&] { return halt; });
+    res.stats.steps += st.steps;
+    res.stats.rhs_evaluations += st.rhs_evaluations;
+    res.stats.jacobian_evaluations += st.jacobian_evaluations;
+    res.stats.error_test_failures += st.error_test_failures;
+    res.stats.restarts += st.restarts + (si > 0 ? 1 : 0);
+    res.stats.roots += st.roots;
+    if (halt) break;
+    if (si + 2 < bounds.size()) {
+      Segment next = build(t1, bounds[si + 2]);
+      x = carry(seg, next, t1, x_end);
+      TimeSimulationOutput::Switch sw;
+      sw.time = t1;
+      sw.speed = o.profile.At(t1);
+      sw.states_before = seg.n;
+      sw.states_after = next.n;
+      std::vector<std::string> on, off;
+      size_t k = 0;
+      for (const ControllerSpec& c : def.controllers)
+        for (size_t i = 0; i < c.notches.size(); ++i, ++k) {
+          if (next.schedule[k] == seg.schedule[k]) continue;
+          const std::string name =
+              c.notches[i].name.empty() ? fmt::format("notch {}", i + 1) : c.notches[i].name;
+          auto& list = next.schedule[k] ? on : off;
+          if (std::find(list.begin(), list.end(), name) == list.end()) list.push_back(name);
+        }
+      if (!on.empty()) sw.what = "on: " + fmt::format("{}", fmt::join(on, ", "));
+      if (!off.empty())
+        sw.what += (sw.what.empty() ? "" : "; ") + std::string("off: ") +
+                   fmt::format("{}", fmt::join(off, ", "));
+      res.switches.push_back(sw);
+      seg = std::move(next);
+      S = &seg;
+    }
+  }
+  // The end of the run: the duration, or the sample after a pole contact.
+  const double t_end = res.time.back();
+  if (halt)
+    spdlog::warn(
+        "time_simulation: the rotor is pulled onto a pole at axis {} at {:.4g} s (it closed {:.0f} "
+        "% of the effective magnetic gap; the run stops there)",
+        res.pole_contact_axis, res.pole_contact_time, 100 * kPoleStop);
+  if (halt)
+    res.notes.push_back(fmt::format(
+        "the run stopped at {:.6g} s: the rotor closed {:.0f} % of the effective magnetic gap "
+        "at axis {} (pulled onto the pole: the force law is singular there)",
+        res.pole_contact_time, 100 * kPoleStop, res.pole_contact_axis));
   for (int j = 0; j < na; ++j)
-    if (entered[j] >= 0) res.saturation_time[j] += o.duration - entered[j];
+    if (entered[j] >= 0) res.saturation_time[j] += t_end - entered[j];
   for (int j = 0; j < na; ++j) {
-    if (limited[j] >= 0) res.current_limit_time[j] += o.duration - limited[j];
+    if (limited[j] >= 0) res.current_limit_time[j] += t_end - limited[j];
     res.current_limit_time_max = std::max(res.current_limit_time_max, res.current_limit_time[j]);
   }
   for (int b = 0; b < nc; ++b) {
-    if (catchers[b].in_contact) res.catchers[b].contact_time += o.duration - catchers[b].since;
+    if (in_contact[b]) res.catchers[b].contact_time += t_end - contact_since[b];
     res.contact_count += res.catchers[b].touchdowns;
     res.contact_force_peak = std::max(res.contact_force_peak, res.catchers[b].force_peak);
     res.penetration_peak = std::max(res.penetration_peak, res.catchers[b].penetration_peak);
@@ -1055,7 +1353,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   }
   // Settling: the first sample after which every bearing displacement stays
   // within settling_band of its own peak around its final value.
-  res.settling_defined = !o.periodic();
+  res.settling_defined = !o.periodic() && !halt;
   if (res.settling_defined) {
     double settle = 0.0;
     for (int j = 0; j < na; ++j) {
@@ -1080,8 +1378,14 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         "digital controllers as their continuous delay model (Pade approximant of the "
         "sample-and-hold and computation delay), not sampled in time");
   res.notes.push_back(
-      "constant speed; states start at the centred, levitated bias point; "
-      "gravity not applied");
+      fmt::format("{}; states start at the centred, levitated bias point; gravity not applied",
+                  o.profile.constant() ? "constant speed"
+                                       : "speed profile (no drag torque: the speed is imposed)"));
+  if (!res.switches.empty())
+    res.notes.push_back(fmt::format(
+        "{} notch schedule switch(es) crossed: controller states carried over, a notch switched "
+        "on starting at its equilibrium for its input at that instant",
+        res.switches.size()));
   if (!clip) res.notes.push_back("no coil-voltage saturation (saturation.voltage is off)");
   if (!limit)
     res.notes.push_back("no amplifier current limit (saturation.current is off)");
@@ -1089,6 +1393,12 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     res.notes.push_back(
         "the current limit clamps the controller command before the amplifier's delay");
   if (nc == 0) res.notes.push_back("no catcher bearings (catcher block absent)");
+  res.notes.push_back(
+      nonlinear ? "the actuators' nonlinear force k (i0 +- i)^2 / (ge -+ x cos a)^2; their "
+                  "inductance and back-EMF linear (the flux linkage's dependence on the gap "
+                  "and the coil currents' lower limit at zero not modelled)"
+                : "the actuators' force linearised at the bias point (Ki i + Ks x; "
+                  "actuator_force: nonlinear for the magnets' force law)");
   return out;
 }
 
@@ -1119,9 +1429,21 @@ void TimeSimulationModule::Write(const AnalysisOutput& output, const std::string
     j["speed_profile"] = {{"time_s", r.profile.times}, {"speed_rpm", rpm}};
   }
   j["duration_s"] = r.duration;
+  if (!r.pole_contact_axis.empty())
+    j["pole_contact"] = {{"axis", r.pole_contact_axis}, {"time_s", r.pole_contact_time}};
   j["samples"] = r.time.size();
   j["relative_tolerance"] = r.relative_tolerance;
   j["reduced_states"] = r.reduced_states;
+  if (!r.switches.empty()) {
+    nlohmann::json sw = nlohmann::json::array();
+    for (const auto& w : r.switches)
+      sw.push_back({{"time_s", w.time},
+                    {"speed_rpm", RadPerSecToRpm(w.speed)},
+                    {"states_before", w.states_before},
+                    {"states_after", w.states_after},
+                    {"switched", w.what}});
+    j["notch_switches"] = sw;
+  }
   j["structural_modes"] = r.structural_modes;
   j["integrator"] = {{"method", "CVODE BDF, dense Newton"},
                      {"steps", r.stats.steps},
