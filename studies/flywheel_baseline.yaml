@@ -72,7 +72,7 @@
 #    gain crossing (~180 Hz), the disk margin 0.53-0.57 (+-4.7 to 5.1 dB,
 #    +-30 to 32 deg), and the low-frequency gain margin -12.9 dB (the loop
 #    around the negative stiffness tolerates a gain loss of 12.9 dB).
-#  - imbalance + the seed's 23 runout harmonics at 101 speeds: a steady state
+#  - imbalance + the seed's 23 runout harmonics at 173 speeds: a steady state
 #    at every speed; coil voltage at most 111.1 V at 5800 rpm (26 % margin to
 #    the 150 V amplifier), 98.0 V at 20,000 rpm (the seed: about 120 V,
 #    L751-753; the largest lines 4X 14 V, 14X 11 V, 17X and 3X 9 V, 7X 8 V, 2X
@@ -82,17 +82,20 @@
 #  - API 617 (api617.csv) against the operating range, which is the seed's
 #    operating speed of 20,000 rpm (L68, L357-358; the seed names no lower
 #    operating speed, and calls its critical speeds below 5000 rpm "away from
-#    the normal operating region by a large margin", L596-598). Four peaks of
-#    the imbalance response: at the right bearing 9992 rpm (AF 2.94) and
-#    10,103 rpm at its rotor node (AF 3.10), their margin to 20,000 rpm 98-100 %
-#    of the critical speed (as API 617 measures it) where 5.2-6.6 % is
-#    required; and at 362 and 376 rpm two peaks at the rotor nodes that this
-#    run's 200 rpm grid under-resolves (1-2 grid speeds in the half-power band:
-#    their AF, 1.2-1.5 here, is a lower bound; a warning says so): the housing
-#    on its mounts, rotor and stator moving together (the bearings' relative
-#    motion there is nanometres). On the 50 rpm grid of flywheel_runup.yaml
-#    they sit at 250 and 352 rpm with AF 4-7, still under-resolved. Either way
-#    they meet the largest margin any AF requires (16 %). Every margin met.
+#    the normal operating region by a large margin", L596-598). Ten peaks of
+#    the imbalance response on this study's grid (4 rpm over 184-400 rpm, so
+#    that every half-power band holds 4 or more grid speeds): at the right
+#    bearing 9992 rpm (AF 2.94) and 10,103 rpm at its rotor node (AF 3.10),
+#    their margin to 20,000 rpm 98-100 % of the critical speed (as API 617
+#    measures it) where 5.2-6.4 % is required; and the housing on its mounts
+#    (rotor and stator moving together) at 223-231 rpm (AF 8.9-14.2) and
+#    355-357 rpm (AF 8.8-9.0), 5500-8600 % below the operating speed where at
+#    most 16 % is required. Two of the low ones are shoulders of the bearings'
+#    relative motion (nanometres; 341 and 353 rpm) that rise again towards the
+#    next peak before falling to half power: no AF, judged against the
+#    largest margin any AF requires (16 %), and met. On the former 200 rpm
+#    grid these peaks were under-resolved (AF 1.2-1.5 read for 8-14). Every
+#    margin met.
 #    Flown lower, e.g. discharged to half speed (operating_range 10,000-20,000
 #    rpm), the 10,000 rpm peak would sit at the bottom of the range and fail
 #    (separation margin 0.1 % against 5.2 %).
@@ -126,7 +129,7 @@ study:
     Flywheel137 on its two magnetic bearings under the seed's PID + lead + notch
     controller, digital at 20 kHz, leads read in dB, Kd and the notches retuned to
     this model: closed-loop stability over every retained mode 0-20,000 rpm, ISO
-    14839-3 sensitivity at 20 speeds, imbalance + runout coil voltage at 101 speeds.
+    14839-3 sensitivity at 20 speeds, imbalance + runout coil voltage at 173 speeds.
 model: {include: ../configs/rotors/flywheel137.yaml}
 numerics:
   modes: 160  # finer check level 200 modes: same verdicts, no undecided mode
@@ -149,7 +152,14 @@ disturbances:
 analyses:
   closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 21}}
   harmonic_response:
-    speeds: {from: 0 rpm, to: 20000 rpm, points: 101}
+    # Every 200 rpm, and every 4 rpm over 184-400 rpm, where the housing-mount
+    # peaks are sharp (AF up to 15: half-power bands of 16-40 rpm), 10 rpm
+    # over 410-590 rpm.
+    speeds:
+      from: 0 rpm
+      to: 20000 rpm
+      points: 101
+      refine: [{from: 184 rpm, to: 400 rpm, points: 55}, {from: 410 rpm, to: 590 rpm, points: 19}]
     # The seed's operating speed (L68, L357-358); it names no lower one (header).
     operating_range: {from: 20000 rpm, to: 20000 rpm}
   sensitivity:

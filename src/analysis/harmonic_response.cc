@@ -96,32 +96,44 @@ std::vector<Api617Peak> Api617Peaks(const std::string& location, const std::vect
       }
     }
     const double half = p.amplitude / std::sqrt(2.0);
-    // Half-power speeds: the first crossings below half on either side.
-    for (size_t j = i; j-- > 0;)
+    // Half-power speeds: the first crossings below half on either side,
+    // within the peak's own flanks: a search that reaches a valley (the
+    // response rising again, towards a neighbouring peak) before falling to
+    // half stops there, since a crossing beyond it would belong to another
+    // peak's band (and widen this one's: an AF too low, which is not
+    // conservative).
+    for (size_t j = i; j-- > 0;) {
       if (a[j] < half) {
         p.n1 = speeds[j] + (half - a[j]) * (speeds[j + 1] - speeds[j]) / (a[j + 1] - a[j]);
         break;
       }
-    for (size_t j = i + 1; j < n; ++j)
+      if (a[j] > a[j + 1]) break;  // a valley at j + 1
+    }
+    for (size_t j = i + 1; j < n; ++j) {
       if (a[j] < half) {
         p.n2 = speeds[j - 1] + (a[j - 1] - half) * (speeds[j] - speeds[j - 1]) / (a[j - 1] - a[j]);
         break;
       }
+      if (a[j] > a[j - 1]) break;  // a valley at j - 1
+    }
     if (std::isfinite(p.n1) && std::isfinite(p.n2)) {
       p.amplification_factor = p.speed / (p.n2 - p.n1);
       for (size_t j = 0; j < n; ++j)
         if (speeds[j] > p.n1 && speeds[j] < p.n2) ++p.band_speeds;
       p.resolved = p.band_speeds >= kApi617MinBandSpeeds;
     } else {
-      p.note = "a half-power point lies beyond the speed grid: no amplification factor";
-      if (range) p.meets = false;
+      p.note =
+          "no half-power point on one side (the response rises again towards another peak or "
+          "the grid ends before falling to 0.707 of this one): AF undetermined; judged against "
+          "the largest margin any AF requires";
     }
     const double af = p.amplification_factor;
-    if (std::isfinite(af) && !p.resolved) {
-      p.note = fmt::format(
-          "under-resolved: {} grid speed(s) inside the half-power band ({} needed); the AF is a "
-          "lower bound: refine the speed grid near {:.0f} rpm",
-          p.band_speeds, kApi617MinBandSpeeds, p.speed * 60.0 / kTwoPi);
+    if (!std::isfinite(af) || !p.resolved) {
+      if (std::isfinite(af))
+        p.note = fmt::format(
+            "under-resolved: {} grid speed(s) inside the half-power band ({} needed); the AF is "
+            "a lower bound: refine the speed grid near {:.0f} rpm",
+            p.band_speeds, kApi617MinBandSpeeds, p.speed * 60.0 / kTwoPi);
       if (range) {
         // Met only against the largest requirement of any AF.
         if (p.speed < min_speed) {

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -255,25 +257,58 @@ void ThrowAtField(const std::invalid_argument& e, const ConfigNode& node, const 
 std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
                               const std::string& what) {
   std::vector<double> out;
+  // A range {from, to, points, scale[, refine]}, appended to `v`.
+  std::function<void(const ConfigNode&, std::vector<double>&, bool)> range =
+      [&](const ConfigNode& m, std::vector<double>& v, bool top) {
+        MapReader r(m, what + "." + key);
+        const double from = r.Quantity("from", d);
+        const double to = r.Quantity("to", d);
+        const int points = r.Int("points");
+        const std::string scale = r.Choice("scale", {"linear", "log"}, "linear");
+        std::vector<double> extra;  // refine: denser ranges inside the grid
+        if (const ConfigNode* rf = top ? r.Node("refine") : nullptr) {
+          if (!rf->IsSeq())
+            throw InputError(rf->mark(), fmt::format("{}.refine: a list of ranges", what), "refine",
+                             rf->Describe());
+          for (const auto& item : rf->items()) {
+            if (!item.IsMap())
+              throw InputError(
+                  item.mark(),
+                  fmt::format("{}.refine: each item is a range {{from, to, points}}", what),
+                  "refine", item.Describe());
+            range(item, extra, false);
+          }
+        }
+        r.Finish();
+        if (points < 1) r.Fail("points", "must be at least 1");
+        if (points > 100000) r.Fail("points", "is unreasonably large (more than 100000)");
+        if (to < from) r.Fail("to", "must not be below 'from'");
+        if (scale == "log" && from <= 0) r.Fail("from", "must be positive on a log scale");
+        std::vector<double> own;
+        for (int i = 0; i < points; ++i) {
+          const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
+          own.push_back(scale == "log" ? from * std::pow(to / from, t) : from + t * (to - from));
+        }
+        if (!extra.empty()) {
+          own.insert(own.end(), extra.begin(), extra.end());
+          std::sort(own.begin(), own.end());
+        }
+        // A point two ranges share (to rounding) is taken once.
+        for (double x : own)
+          if (v.empty() || !(std::abs(x - v.back()) <= 1e-12 * std::abs(x))) v.push_back(x);
+      };
   if (n.IsSeq()) {
-    for (const auto& item : n.items()) out.push_back(ScalarQuantity(item, key, d));
+    // Values and ranges, e.g. [{from: 0 rpm, to: 600 rpm, points: 61}, 20000 rpm].
+    for (const auto& item : n.items()) {
+      if (item.IsMap())
+        range(item, out, false);
+      else
+        out.push_back(ScalarQuantity(item, key, d));
+    }
   } else if (n.IsScalar()) {
     out.push_back(ScalarQuantity(n, key, d));
   } else {
-    MapReader r(n, what + "." + key);
-    const double from = r.Quantity("from", d);
-    const double to = r.Quantity("to", d);
-    const int points = r.Int("points");
-    const std::string scale = r.Choice("scale", {"linear", "log"}, "linear");
-    r.Finish();
-    if (points < 1) r.Fail("points", "must be at least 1");
-    if (points > 100000) r.Fail("points", "is unreasonably large (more than 100000)");
-    if (to < from) r.Fail("to", "must not be below 'from'");
-    if (scale == "log" && from <= 0) r.Fail("from", "must be positive on a log scale");
-    for (int i = 0; i < points; ++i) {
-      const double t = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
-      out.push_back(scale == "log" ? from * std::pow(to / from, t) : from + t * (to - from));
-    }
+    range(n, out, true);
   }
   if (out.empty()) throw InputError(n.mark(), fmt::format("{}: empty list", what), key);
   for (size_t i = 1; i < out.size(); ++i)

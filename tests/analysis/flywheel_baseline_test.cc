@@ -80,7 +80,7 @@ TEST(FlywheelBaseline, FlagshipIsStableOverEveryRetainedModeWithinTheAmplifier) 
     EXPECT_GT(a["disk_margin"].get<double>(), 0.45);           // golden 0.53-0.57
   }
 
-  // Imbalance + the seed's 23 runout harmonics at 101 speeds: every speed has a
+  // Imbalance + the seed's 23 runout harmonics at 173 speeds: every speed has a
   // steady state and the coil stays within the 150 V amplifier with margin.
   EXPECT_EQ(j["harmonic_response"]["invalid_speeds"].get<int>(), 0);
   EXPECT_TRUE(j["voltage"]["complete"].get<bool>());
@@ -97,29 +97,33 @@ TEST(FlywheelBaseline, FlagshipIsStableOverEveryRetainedModeWithinTheAmplifier) 
   EXPECT_LT(j["displacement"]["ratio_max"].get<double>(), 0.3);
 
   // API 617 against the seed's operating speed, 20,000 rpm (the study's
-  // header): golden, four peaks, the largest AF 3.10 at the right bearing's
-  // rotor node near 10,100 rpm, two low ones (362 and 376 rpm) under-resolved
-  // by the 200 rpm grid, every separation margin met.
-  EXPECT_NE(r.err.find("API 617: 4 peak(s) of the imbalance response (2 under-resolved by the "
-                       "speed grid: AF a lower bound), AF 3.10 at most; every separation margin "
-                       "met against the 20000 rpm operating speed"),
+  // header): golden, ten peaks on the study's speed grid (4 rpm where the
+  // housing-mount peaks are sharp, so that every half-power band holds at
+  // least 3 grid speeds): the largest AF 14.2 at the rotor nodes near 231
+  // rpm, the right bearing's 9992 rpm and its rotor node's 10,103 rpm peaks
+  // (AF 2.9-3.1), two shoulders of the bearings' relative motion near 341
+  // and 353 rpm without an upper half-power point (judged against the
+  // largest requirement, 16 %), every separation margin met.
+  EXPECT_NE(r.err.find("API 617: 10 peak(s) of the imbalance response, AF 14.20 at most; every "
+                       "separation margin met against the 20000 rpm operating speed"),
             std::string::npos)
       << r.err;
   const auto api = Table(out + "/api617.csv");
-  ASSERT_EQ(api.size(), 4u);
-  int coarse = 0;
+  ASSERT_EQ(api.size(), 10u);
+  int undetermined = 0;
   for (const auto& p : api) {
     EXPECT_EQ(p.at("meets"), "true") << p.at("location") << " " << p.at("critical_speed_rpm");
-    if (p.at("resolved") == "false") {
-      ++coarse;
+    EXPECT_EQ(p.at("resolved"), "true") << p.at("location") << " " << p.at("critical_speed_rpm");
+    if (p.at("amplification_factor").empty()) {
+      ++undetermined;
       EXPECT_LT(std::stod(p.at("critical_speed_rpm")), 400.0);
       EXPECT_EQ(p.at("separation_margin_required"), "0.16");  // the largest of any AF
     } else if (std::stod(p.at("amplification_factor")) >= 2.5) {
-      // SM = 17 (1 - 1/(AF - 1.5)) %, about 5-7 % here; present about 100 %.
+      // SM = 17 (1 - 1/(AF - 1.5)) %, about 5-16 % here; present 98 % and more.
       EXPECT_GT(std::stod(p.at("separation_margin")), 0.9);
     }
   }
-  EXPECT_EQ(coarse, 2);
+  EXPECT_EQ(undetermined, 2);
 }
 
 // The flagship at one speed with the analyses cut down to what the trend needs.

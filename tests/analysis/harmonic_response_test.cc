@@ -231,14 +231,50 @@ TEST(Api617, AmplificationFactorAndSeparationMarginOfASingleMode) {
   EXPECT_LT(p[0].amplification_factor, 2.5);
   EXPECT_TRUE(p[0].meets);
   EXPECT_TRUE(std::isnan(p[0].separation_margin_required));
-  // A grid that stops before the upper half-power point: no AF, and with a
-  // range it cannot be said to meet it.
-  // (r up to 1.012: past the peak at 1.0025, short of r2 = 1.05)
+  // A grid that stops before the upper half-power point: no AF, so the peak
+  // is judged against the largest margin any AF requires (16 % below the
+  // range): met 50 % below a range from 1.5 wn, not met 9 % below one from
+  // 1.1 wn. (r up to 1.012: past the peak at 1.0025, short of r2 = 1.05)
   std::vector<double> w4(w.begin(), w.begin() + 1160), a4(a.begin(), a.begin() + 1160);
   p = Api617Peaks("x", w4, a4, 1.5 * wn, 2.0 * wn);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_TRUE(std::isnan(p[0].amplification_factor));
+  EXPECT_EQ(p[0].separation_margin_required, 0.16);
+  EXPECT_NEAR(p[0].separation_margin, 1.5 / 1.0025 - 1.0, 1e-3);
+  EXPECT_TRUE(p[0].meets);
+  p = Api617Peaks("x", w4, a4, 1.1 * wn, 2.0 * wn);
+  ASSERT_EQ(p.size(), 1u);
   EXPECT_FALSE(p[0].meets);
+}
+
+// A peak on the flank of a larger one (two modes of equal strength, 1.0 wn
+// with zeta 0.05 and 1.2 wn with zeta 0.01; the valley between them is at
+// 0.82 of the first peak): the first's
+// response rises again towards the second before falling to 0.707 of its
+// own peak. The half-power search stops at the valley between them, so the
+// first has no upper half-power point (AF undetermined, not a band that
+// runs into the second peak's), and the second's band is its own: AF near
+// 1 / (2 zeta) = 50 (measured 47.5: the first mode's response under it tilts
+// the band; a band running into the first peak would give about 6).
+TEST(Api617, HalfPowerSearchStopsAtTheValleyBetweenPeaks) {
+  const double wn = 100.0;
+  const auto mode = [](double r, double z) {
+    return r * r / std::sqrt((1 - r * r) * (1 - r * r) + (2 * z * r) * (2 * z * r));
+  };
+  std::vector<double> w, a;
+  for (int k = 0; k <= 4000; ++k) {
+    const double r = 0.5 + k * 1.2 / 4000.0;
+    w.push_back(r * wn);
+    a.push_back(mode(r, 0.05) + mode(r / 1.2, 0.01));
+  }
+  const std::vector<Api617Peak> p = Api617Peaks("x", w, a, 2.0 * wn, 3.0 * wn);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_NEAR(p[0].speed / wn, 1.0, 0.02);
+  EXPECT_TRUE(std::isnan(p[0].amplification_factor)) << p[0].amplification_factor;
+  EXPECT_EQ(p[0].separation_margin_required, 0.16);
+  EXPECT_TRUE(p[0].meets);
+  EXPECT_NEAR(p[1].speed / wn, 1.2, 0.01);
+  EXPECT_NEAR(p[1].amplification_factor, 50.0, 5.0);
 }
 
 // A sharp peak on a coarse grid. zeta = 0.02: AF = 1 / (2 zeta) = 25 (closed

@@ -1,5 +1,5 @@
 // Benchmark: the full disturbance response of the flywheel baseline
-// (studies/flywheel_baseline.yaml: 101 speeds x 23 harmonics, imbalance and the
+// (studies/flywheel_baseline.yaml: 173 speeds x 23 harmonics, imbalance and the
 // 23-harmonic runout at both bearings), as ambsynth computes it (per speed one
 // closed-loop assembly and one symbolic analysis, then a sparse complex LU of
 // the second-order form per harmonic), against a baseline measured in the

@@ -372,6 +372,43 @@ TEST(StudyConfig, LoadsTypedValuesInSI) {
   EXPECT_EQ(st.critical_speeds.harmonics, std::vector<int>{1});
 }
 
+// A grid may mix ranges and values: a fine range where the response is
+// sharp, a coarse one elsewhere; an end two ranges share is taken once.
+TEST(StudyConfig, GridMixesRangesAndValues) {
+  TempDir dir;
+  const std::string f = dir.Write(
+      "grid.yaml", "include: " + StudyFile() +
+                       "\nanalyses:\n  campbell:\n    speeds: [{from: 0 rpm, to: 600 rpm, "
+                       "points: 4}, {from: 600 rpm, to: 1000 rpm, points: 3}, 20000 rpm]\n");
+  const Study st = LoadStudy(f);
+  const std::vector<double> rpm = {0, 200, 400, 600, 800, 1000, 20000};
+  ASSERT_EQ(st.campbell.speeds.size(), rpm.size());
+  for (size_t k = 0; k < rpm.size(); ++k)
+    EXPECT_NEAR(st.campbell.speeds[k], RpmToRadPerSec(rpm[k]), 1e-12) << k;
+  // A base grid with a denser range merged in: 0-1000 rpm every 250 rpm, and
+  // every 50 rpm over 400-600 rpm; the shared 500 rpm is taken once, and
+  // `points` still sets the base grid.
+  const std::string refined = dir.Write(
+      "refined.yaml", "include: " + StudyFile() +
+                          "\nanalyses:\n  campbell:\n    speeds: {from: 0 rpm, to: 1000 rpm, "
+                          "points: 5, refine: [{from: 400 rpm, to: 600 rpm, points: 5}]}\n");
+  const std::vector<double> want = {0, 250, 400, 450, 500, 550, 600, 750, 1000};
+  const Study rs = LoadStudy(refined);
+  ASSERT_EQ(rs.campbell.speeds.size(), want.size());
+  for (size_t k = 0; k < want.size(); ++k)
+    EXPECT_NEAR(rs.campbell.speeds[k], RpmToRadPerSec(want[k]), 1e-12) << k;
+  EXPECT_EQ(LoadStudy(refined, {"analyses.campbell.speeds.points=3"}).campbell.speeds.size(), 7u);
+  // Still ascending as a whole.
+  const std::string bad =
+      dir.Write("bad.yaml", "include: " + StudyFile() +
+                                "\nanalyses:\n  campbell:\n    speeds: [{from: 0 rpm, to: 600 rpm, "
+                                "points: 4}, 300 rpm]\n");
+  const auto r = RunCli("validate " + bad);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("values must be ascending"), std::string::npos) << r.err;
+}
+
 TEST(StudyConfig, ImperialSpringStiffness) {
   // bad_input_base.yaml: brgB has k: 5000 lbf/in = 5000 * 4.4482216152605 / 0.0254 N/m.
   const Study st = LoadStudy(SourcePath("tests/study/data/bad_input_base.yaml"));

@@ -149,8 +149,14 @@ struct HarmonicResponseResult {
 ///     Nc inside it:                  fails.
 /// Peaks are the interior local maxima of the amplitude on the speed grid,
 /// located by a parabola through the three grid points around each; the half-
-/// power speeds are interpolated linearly between grid points. A peak whose
-/// half-power points lie beyond the grid has no AF (NaN, with a note).
+/// power speeds are interpolated linearly between grid points, each searched
+/// within the peak's own flank (up to the next valley: a crossing beyond it
+/// belongs to a neighbouring peak). A peak without a half-power point on a
+/// side (a shoulder on a neighbour's flank, or the grid's end) has no AF
+/// (NaN, with a note) and, like an under-resolved one, is judged against the
+/// largest separation margin any AF requires (16 % below the range, 26 %
+/// above): API 617's requirement is bounded by those, so a peak that meets
+/// them meets the requirement whatever its AF.
 struct Api617Peak {
   std::string location;
   double speed = 0.0;                                    ///< rad/s, Nc

@@ -115,8 +115,11 @@ std::string ScalarString(const ConfigNode& n, const std::string& key);
                                const std::string& what);
 
 /// A speed, frequency or stiffness grid: a list of values, one value, or
-/// {from, to, points, scale: linear | log}; ascending, in SI of `d`. `what`
-/// names the mapping in messages ("analyses.campbell").
+/// {from, to, points, scale: linear | log, refine: [{from, to, points}, ...]}
+/// (refine: denser ranges merged into the grid where a response is sharp;
+/// `--set ...speeds.points=N` still coarsens the base grid), or a list mixing
+/// values and ranges; an end two ranges share is taken once; ascending, in SI
+/// of `d`. `what` names the mapping in messages ("analyses.campbell").
 std::vector<double> ParseGrid(const ConfigNode& n, const std::string& key, const Dimension& d,
                               const std::string& what);
 
