@@ -139,7 +139,7 @@ TEST(TimeSimulationModule, AccelerationStepIsCarriedByTheBearings) {
   EXPECT_LT(r.settling_time, 0.3);
 }
 
-// The actuators' nonlinear force (actuator_force: nonlinear). Under a 0.5 gn
+// The actuators' nonlinear force (actuator: nonlinear). Under a 0.5 gn
 // ground acceleration (the soft PD loop deflects ~93 um of the 0.5 mm gap)
 // the loop settles where the magnets' force law, not its linearisation,
 // carries the rotor: the sum over the y axes of Actuator::Force(r, ic)
@@ -160,8 +160,7 @@ TEST(TimeSimulationModule, NonlinearForceCarriesTheLoadByTheMagnetsForceLaw) {
         {"analyses.time_simulation.inputs.0.signal=acceleration.y",
          "analyses.time_simulation.inputs.0.step=0.5 gn",
          "analyses.time_simulation.duration=300 ms", "analyses.time_simulation.output_step=1 ms",
-         "analyses.time_simulation.speed=0 rpm",
-         "analyses.time_simulation.actuator_force=" + law}));
+         "analyses.time_simulation.speed=0 rpm", "analyses.time_simulation.actuator=" + law}));
   };
   const Study st = LoadStudy(SourcePath(kStudy));
   const RunResults nl = run("nonlinear"), lin = run("linear");
@@ -190,7 +189,7 @@ TEST(TimeSimulationModule, NonlinearForceCarriesTheLoadByTheMagnetsForceLaw) {
       SourcePath(kStudy),
       {"analyses.time_simulation.inputs.0.signal=acceleration.y",
        "analyses.time_simulation.inputs.0.step=1 gn", "analyses.time_simulation.speed=0 rpm",
-       "analyses.time_simulation.actuator_force=nonlinear"}));
+       "analyses.time_simulation.actuator=nonlinear"}));
   const TimeSimulationOutput& p = Output(pulled);
   EXPECT_EQ(p.pole_contact_axis, "right.y");
   ASSERT_GE(p.time.size(), 2u);
@@ -201,6 +200,55 @@ TEST(TimeSimulationModule, NonlinearForceCarriesTheLoadByTheMagnetsForceLaw) {
   const int d = Column(p, "disp.right.y");
   EXPECT_LT(std::abs(p.values(static_cast<Eigen::Index>(p.time.size()) - 2, d)), 0.9 * ge);
   EXPECT_GE(std::abs(p.values(static_cast<Eigen::Index>(p.time.size()) - 1, d)), 0.9 * ge);
+}
+
+// The coils' nonlinear flux linkage (actuator: nonlinear), hand-checked on a
+// coil driven onto its supply (tests/analyses/data/time_flux.yaml): with the
+// rotor settled 55 um off centre under 0.5 gn, a -10 V injection clips the
+// left y coil at +150 V. Each of its two coils has lambda = L ge i / (ge -
+// x cos a) (Actuator::FluxLinkage); the control current then follows
+// dLambda/dt = v - R i with Lambda = (lambda(x, i0 + i) - lambda(-x, i0 -
+// i)) / 2, so that at every clipped sample
+//   i' = (Vmax - R i - dLambda/dx x') / dLambda/di,
+//   dLambda/di = L ge^2 / (ge^2 - x^2 cos^2 a),
+//   dLambda/dx = L ge cos a [(i0 + i) / (ge - x cos a)^2 + (i0 - i) / (ge + x cos a)^2] / 2,
+// checked to 1e-4 at the 71 clipped samples (measured: 2e-5; slopes by
+// central differences as in the linear case below), while the linear coil's
+// (Vmax - R i - Kb x') / L is off by more than 0.5 % there (measured: 1.4 %;
+// the inductance is 1.2 % larger off centre).
+TEST(TimeSimulationModule, NonlinearFluxLinkageDrivesTheCoilOnItsSupply) {
+  const Study st = LoadStudy(SourcePath("tests/analyses/data/time_flux.yaml"));
+  const RunResults res = RunAnalyses(st);
+  const TimeSimulationOutput& r = Output(res);
+  const Actuator act(st.bearings[0].actuator);
+  const double R = act.Resistance(), L = act.Inductance(), V = 150.0, h = 1e-5;
+  const double Kb = act.BackEmfCoefficient(), ge = act.effective_gap();
+  const double ca = std::cos(st.bearings[0].actuator.pole_angle);
+  const double i0 = st.bearings[0].actuator.bias_current;
+  const int v = Column(r, "voltage.left.y"), i = Column(r, "current.left.y");
+  const int x = Column(r, "disp.left.y");
+  const auto at = [&](size_t k, int c) { return r.values(static_cast<Eigen::Index>(k), c); };
+  int checked = 0;
+  double linear_off = 0.0;
+  for (size_t k = 1; k + 1 < r.time.size(); ++k) {
+    if (std::abs(at(k - 1, v)) < V - 1e-9 || std::abs(at(k, v)) < V - 1e-9 ||
+        std::abs(at(k + 1, v)) < V - 1e-9)
+      continue;
+    const double slope = (at(k + 1, i) - at(k - 1, i)) / (2 * h);
+    const double rate = (at(k + 1, x) - at(k - 1, x)) / (2 * h);
+    const double xk = at(k, x), ik = at(k, i);
+    const double li = L * ge * ge / (ge * ge - xk * xk * ca * ca);
+    const double lx =
+        0.5 * L * ge * ca *
+        ((i0 + ik) / std::pow(ge - xk * ca, 2) + (i0 - ik) / std::pow(ge + xk * ca, 2));
+    EXPECT_NEAR(slope / ((at(k, v) - R * ik - lx * rate) / li), 1.0, 1e-4) << r.time[k];
+    linear_off = std::max(linear_off, std::abs(slope / ((at(k, v) - R * ik - Kb * rate) / L) - 1));
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  EXPECT_GT(linear_off, 0.005);
+  // The static deflection the check runs at (0.11 of the gap).
+  EXPECT_NEAR(at(25000, x) / ge, -0.11, 0.01);
 }
 
 // Saturation, hand-checked. A 10 V step injected at the left y controller
@@ -647,7 +695,7 @@ TEST(TimeSimulationModule, BadInputIsAnErrorAtTheValue) {
        "'analyses.time_simulation.catcher.clearance=0 mm",
        "clearance"},
       {"analyses.time_simulation.catcher.stiffness=-1e8 N/m", "stiffness"},
-      {"analyses.time_simulation.actuator_force=quadratic", "actuator_force"},
+      {"analyses.time_simulation.actuator=quadratic", "actuator"},
       {"analyses.time_simulation.catcher.stiffness=1e8 N/m' --set "
        "'analyses.time_simulation.catcher.surface=middle",
        "surface"},

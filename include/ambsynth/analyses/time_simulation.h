@@ -77,7 +77,7 @@ struct TimeSimulationOptions : AnalysisOptions {
   bool runout = false;     ///< the study's disturbances.runout at `speed`
   bool voltage_saturation = false;
   bool current_saturation = false;  ///< the amplifier's max_current
-  bool nonlinear_force = false;     ///< the actuators' force law instead of Ki i + Ks x
+  bool nonlinear_actuator = false;  ///< the actuators' force law instead of Ki i + Ks x
   CatcherOptions catcher;
   std::vector<std::string> outputs;  ///< closed-loop output names
   double settling_band = 0.05;       ///< fraction of each displacement's peak
@@ -140,7 +140,7 @@ struct TimeSimulationOutput : AnalysisOutput {
     std::string what;
   };
   std::vector<Switch> switches;
-  /// With actuator_force: nonlinear, a rotor pulled onto a pole: the axis and
+  /// With actuator: nonlinear, a rotor pulled onto a pole: the axis and
   /// the located time it closed 90 % of the effective gap (the run stops at
   /// the next output sample). Empty axis: none.
   std::string pole_contact_axis;

@@ -20,7 +20,7 @@
 //       imbalance: true           # the study's disturbances.imbalance at `speed`
 //       runout: true              # the study's disturbances.runout at `speed`
 //       saturation: {voltage: true, current: true}  # at max_voltage, max_current
-//       actuator_force: nonlinear  # the magnets' force law (default: linear)
+//       actuator: nonlinear  # the magnets' force law and flux linkage (default: linear)
 //       catcher: {stiffness: 1e8 N/m, damping: 500 N*s/m, friction: 0.1,
 //                 journal_radius: 25 mm, surface: outer, clearance: 254 um}
 //       outputs: [disp.brg_left.x, voltage.brg_left.x, node40.x]
@@ -95,19 +95,27 @@
 // inside the loop is that command delayed.
 //
 // Actuator force. By default the actuators' force is the loop's
-// linearisation at the bias point, Ki i + Ks x. With `actuator_force:
+// linearisation at the bias point, Ki i + Ks x. With `actuator:
 // nonlinear` it is the force law of the two opposed magnets of each axis,
 // k (i0 + i)^2 / (ge - x cos a)^2 - k (i0 - i)^2 / (ge + x cos a)^2
 // (magnetics/actuator.h Actuator::Force; i the control current, or its
 // eddy-current-lagged value where the actuator has an eddy_current_corner,
 // x the rotor-minus-stator displacement along the axis), applied as the
 // difference from the linearisation, so that small motions are the linear
-// loop's. What stays linear: the coils' inductance and back-EMF (the flux
-// linkage's dependence on the gap, L ge / (ge - x cos a), is not modelled)
-// and the coil currents' lower limit at zero (i0 +- i is not clamped;
-// saturation.current keeps |i| <= max_current - bias). A rotor that closes
-// 90 % of the effective gap ends the run with an error naming the axis (the
-// force law is singular at the pole face; catcher bearings stop it first).
+// loop's. The coils' flux linkage likewise: the control current follows
+// dLambda/dt = v - R i with Lambda(x, i) = (lambda(x, i0 + i) -
+// lambda(-x, i0 - i)) / 2 of the axis's two coils (lambda = L ge i / (ge -
+// x cos a), Actuator::FluxLinkage), so that the inductance the amplifier
+// drives grows as the rotor leaves the centre, L ge^2 / (ge^2 - x^2 cos^2 a),
+// and the back-EMF follows the currents and the gap; the bias (common-mode)
+// current is taken as held by its loop. What stays simple: the coil
+// currents' lower limit at zero (i0 +- i is not clamped; saturation.current
+// keeps |i| <= max_current - bias), magnetic saturation and eddy currents
+// beyond the eddy_current_corner lag. A rotor that closes 90 % of the
+// effective gap (a located root) is pulled onto the pole: the run stops at
+// the next output sample, with a warning and summary.json pole_contact
+// naming the axis and time (the force law is singular at the pole face;
+// catcher bearings, where modelled, stop the rotor first).
 //
 // Catcher bearings. With a `catcher` block every magnetic bearing has a
 // backup bearing at its rotor node, acting between rotor and stator node
@@ -425,8 +433,7 @@ class TimeSimulationModule final : public AnalysisModule {
     o.runout = c.Bool("runout", false);
     if (o.runout && study.disturbances.runout.empty())
       c.Fail("runout", "the study has no disturbances.runout");
-    o.nonlinear_force =
-        c.Choice("actuator_force", {"linear", "nonlinear"}, "linear") == "nonlinear";
+    o.nonlinear_actuator = c.Choice("actuator", {"linear", "nonlinear"}, "linear") == "nonlinear";
     if (const ConfigNode* s = c.Node("saturation")) {
       MapReader sr(*s, "analyses.time_simulation.saturation");
       o.voltage_saturation = sr.Bool("voltage", false);
@@ -466,7 +473,7 @@ class TimeSimulationModule final : public AnalysisModule {
       cr.Finish();
     }
     // The contact's and the nonlinear force's reactions act on the stator.
-    if (o.catcher.enabled || o.nonlinear_force)
+    if (o.catcher.enabled || o.nonlinear_actuator)
       for (const auto& b : study.bearings)
         if (b.stator_node >= 0 && std::find(o.force_nodes.begin(), o.force_nodes.end(),
                                             b.stator_node) == o.force_nodes.end())
@@ -650,8 +657,10 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     double L = 0.0, vmax = 0.0, bias = 0.0, ga = 0.0, kpa = 0.0, imax = 0.0;
     double Ki = 0.0, Ks = 0.0;
     int bearing = 0;
-    Eigen::RowVectorXd gap;  // the rotor-minus-stator displacement along the axis
-    Eigen::VectorXd force;   // the state rates of a unit force along the axis on the rotor
+    double R = 0.0, Kb = 0.0;
+    Eigen::RowVectorXd gap;       // the rotor-minus-stator displacement along the axis
+    Eigen::RowVectorXd gap_rate;  // its velocity
+    Eigen::VectorXd force;        // the state rates of a unit force along the axis on the rotor
   };
   // Catcher bearings: per bearing, the rotor-minus-stator displacement and
   // velocity (global x, y) as rows over the state, and the force inputs of
@@ -749,7 +758,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     // x, y) as rows over the state, and the state rates of a force on the
     // rotor (its reaction on the stator).
     std::vector<Catcher> rel;
-    const bool relative = o.catcher.enabled || o.nonlinear_force;
+    const bool relative = o.catcher.enabled || o.nonlinear_actuator;
     for (const BearingSpec& b : def.bearings) {
       if (!relative) break;
       Catcher c;
@@ -790,8 +799,11 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
           const double angle = b.frame_angle + (a == 0 ? 0.0 : 0.5 * kPi);
           const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
           x.gap = dir.transpose() * rel[bi].Tr;
+          x.gap_rate = dir.transpose() * rel[bi].Tv;
           x.force = rel[bi].Bf * dir;
         }
+        x.R = act.Resistance();
+        x.Kb = act.BackEmfCoefficient();
         x.Ki = act.Ki();
         x.Ks = act.Ks();
         x.name = signal_name::Axis(b.name, a);
@@ -942,14 +954,14 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     return -fn * nv - co.friction * fn * std::tanh(slip / 1e-3) * tv;
   };
 
-  // The actuator's nonlinear force (actuator_force: nonlinear): the force of
+  // The actuator's nonlinear force (actuator: nonlinear): the force of
   // the two opposed magnets, k (i0 +- i)^2 / (ge -+ x cos a)^2
   // (magnetics/actuator.h Actuator::Force), in place of its linearisation
   // Ki i + Ks x, which the loop's matrices carry: the difference is applied
   // as a force along the axis on the rotor (its reaction on the stator).
   std::vector<Actuator> actuators;
   for (const BearingSpec& b : def.bearings) actuators.emplace_back(b.actuator);
-  const bool nonlinear = o.nonlinear_force;
+  const bool nonlinear = o.nonlinear_actuator;
   // The run stops where a rotor closes kPoleStop of an axis's effective gap
   // (a located root); trial steps beyond it see the force at 0.95 of the gap.
   constexpr double kPoleStop = 0.9;
@@ -960,6 +972,30 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   bool halt = false;
   const auto force_excess = [&](const Axis& a, double g, double i) {
     return actuators[a.bearing].Force(g, i) - a.Ki * i - a.Ks * g;
+  };
+  // The flux linkage of the axis's coil pair as the control current sees
+  // it, Lambda(x, i) = (lambda(x, i0 + i) - lambda(-x, i0 - i)) / 2 (one
+  // coil's lambda from Actuator::FluxLinkage; the bias current held by its
+  // loop), and the control current's rate it gives, (v - R i - dLambda/dx x')
+  // / (dLambda/di), in excess of the linear loop's (v - R i - Kb x') / L
+  // (dLambda/di = L and dLambda/dx = Kb at the bias point). dLambda/di does
+  // not depend on i (lambda is linear in the current); dLambda/dx by central
+  // differences.
+  const auto flux = [&](const Axis& a, double g, double i) {
+    const Actuator& act = actuators[a.bearing];
+    return 0.5 * (act.FluxLinkage(g, a.bias + i) - act.FluxLinkage(-g, a.bias - i));
+  };
+  const auto rate_excess = [&](const Axis& a, double v, double i, double g, double gr) {
+    const Actuator& act = actuators[a.bearing];
+    const double li = 0.5 * (act.FluxLinkage(g, 1.0) + act.FluxLinkage(-g, 1.0));
+    const double hg = 1e-6 * act.effective_gap();
+    const double lx = (flux(a, g + hg, i) - flux(a, g - hg, i)) / (2 * hg);
+    return (v - a.R * i - lx * gr) / li - (v - a.R * i - a.Kb * gr) / a.L;
+  };
+  // The coil voltage the amplifier applies (clipped at its supply when modelled).
+  const auto applied = [&](int j, const Eigen::VectorXd& x) {
+    const double v = voltage(j, x);
+    return clip ? std::clamp(v, -S->axes[j].vmax, S->axes[j].vmax) : v;
   };
 
   OdeSystem sys;
@@ -988,8 +1024,12 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
       if (f(0) != 0.0 || f(1) != 0.0) *xdot += c.Bf * f;
     }
     if (nonlinear)
-      for (const Axis& a : S->axes)
-        *xdot += a.force * force_excess(a, force_gap(a, x), x(a.iforce));
+      for (int j = 0; j < na; ++j) {
+        const Axis& a = S->axes[j];
+        const double g = force_gap(a, x);
+        *xdot += a.force * force_excess(a, g, x(a.iforce));
+        (*xdot)(a.ic) += rate_excess(a, applied(j, x), x(a.ic), g, a.gap_rate.dot(x));
+      }
   };
   sys.jacobian = [&](double t, const Eigen::VectorXd& x, Eigen::MatrixXd* J) {
     input_at(t);
@@ -1037,6 +1077,25 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         const double di = (force_excess(a, g, i + hi) - force_excess(a, g, i - hi)) / (2 * hi);
         J->noalias() += a.force * (dg * a.gap);
         J->col(a.iforce) += di * a.force;
+      }
+    // The flux linkage's rate excess: its slopes in the voltage, current,
+    // gap and gap velocity by central differences.
+    if (nonlinear)
+      for (int j = 0; j < na; ++j) {
+        const Axis& a = S->axes[j];
+        const double v = applied(j, x), i = x(a.ic), g = force_gap(a, x), gr = a.gap_rate.dot(x);
+        const double hv = 1e-6 * std::max(1.0, std::abs(v)), hi = 1e-6 * a.bias;
+        const double hg = 1e-6 * actuators[a.bearing].effective_gap();
+        const double hr = 1e-6 * std::max(1e-3, std::abs(gr));
+        const auto d = [&](double dv, double di, double dg, double dr, double h) {
+          return (rate_excess(a, v + dv, i + di, g + dg, gr + dr) -
+                  rate_excess(a, v - dv, i - di, g - dg, gr - dr)) /
+                 (2 * h);
+        };
+        const bool clipped = clip && std::abs(voltage(j, x)) > a.vmax;
+        if (!clipped) J->row(a.ic) += d(hv, 0, 0, 0, hv) * row_at(S->Cs, a.voltage);
+        (*J)(a.ic, a.ic) += d(0, hi, 0, 0, hi);
+        J->row(a.ic) += d(0, 0, hg, 0, hg) * a.gap + d(0, 0, 0, hr, hr) * a.gap_rate;
       }
   };
   std::vector<double> entered(na, -1.0);
@@ -1394,11 +1453,11 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         "the current limit clamps the controller command before the amplifier's delay");
   if (nc == 0) res.notes.push_back("no catcher bearings (catcher block absent)");
   res.notes.push_back(
-      nonlinear ? "the actuators' nonlinear force k (i0 +- i)^2 / (ge -+ x cos a)^2; their "
-                  "inductance and back-EMF linear (the flux linkage's dependence on the gap "
-                  "and the coil currents' lower limit at zero not modelled)"
+      nonlinear ? "the actuators' nonlinear force k (i0 +- i)^2 / (ge -+ x cos a)^2 and flux "
+                  "linkage (the bias current held by its loop; the coil currents' lower limit "
+                  "at zero not modelled)"
                 : "the actuators' force linearised at the bias point (Ki i + Ks x; "
-                  "actuator_force: nonlinear for the magnets' force law)");
+                  "actuator: nonlinear for the magnets' force law)");
   return out;
 }
 
