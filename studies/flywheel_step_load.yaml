@@ -39,6 +39,14 @@
 # back, 27 and 25 touchdowns in the first second (34 each over 30 s), about
 # 0.4 s in contact at each, contact forces up to 125 N (1.3 um penetration at
 # 1e8 N/m), until the mode has decayed: 1.9 um at 30 s.
+# With the actuators' force law and flux linkage (--set
+# analyses.time_simulation.actuator=nonlinear): the 0.8 g step with the
+# integrator peaks at 21.4 um (right) and 12.9 um (left), 0.7 % above the
+# linear loop's (21 um is 4 % of the 508 um gap: the linearisation holds);
+# the soft Kp = 2 loop touches down later and harder, the right catcher at
+# 62 ms and the left at 75 ms, 38 and 27 touchdowns over 30 s, contact forces
+# up to 158 N, 3.6 um left at 30 s: near the catchers' 254 um (half the gap)
+# the magnets pull harder than Ks x says.
 # The seed's directions hold: the peak is at the second (right) bearing, the
 # integrator lowers the peak a little and the settled offset by far. The
 # numbers do not, and cannot on this model: its rotor is the seed's rigid-
