@@ -59,6 +59,13 @@
 # with a tau_int of 50 s also depends on when it was read; here the offset is
 # still falling at 30 s (settling_time_s in summary.json).
 #
+# The digital controllers run as their continuous delay model. Sampled in
+# time instead (--set analyses.time_simulation.digital=sampled: the 20 kHz
+# Tustin controllers stepped at every sample, commands held), the first
+# 0.3 s give the same peaks to 4e-5 (21.2159 against 21.2167 um at the right
+# bearing) at 30 times the cost (81 s against 2.6 s: two integrator restarts
+# per sample), so the delay model is this study's choice.
+#
 # BDF order 2 (integrator.max_order): the loop keeps lightly damped modes up
 # to 36 kHz, where the higher BDF orders, which are not A-stable, take small
 # steps; order 2 ran 2.3x faster at the same result (to 5e-6).

@@ -265,6 +265,13 @@ Eigen::MatrixXd ClosedLoopModalSolver::ReducedMatrix(double omega, int m, Eigen:
   return Reduce(AssembleClosedLoop(def_, omega), m, Bout, Cout, Dout, Tout);
 }
 
+Eigen::MatrixXd ClosedLoopModalSolver::ReducedOpenMatrix(double omega, int m, Eigen::MatrixXd* Bout,
+                                                         Eigen::MatrixXd* Cout,
+                                                         Eigen::MatrixXd* Dout,
+                                                         Eigen::MatrixXd* Tout) const {
+  return Reduce(AssembleClosedLoop(def_, omega, ControllerForm::kOpen), m, Bout, Cout, Dout, Tout);
+}
+
 Eigen::MatrixXd ClosedLoopModalSolver::Reduce(const ClosedLoopBlocks& b, int m,
                                               Eigen::MatrixXd* Bout, Eigen::MatrixXd* Cout,
                                               Eigen::MatrixXd* Dout, Eigen::MatrixXd* Tout) const {

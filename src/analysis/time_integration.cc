@@ -272,6 +272,7 @@ TimeIntegrationStats IntegrateOde(
       t = target;
       if (at_break) {
         ++next_break;
+        if (system.on_breakpoint) system.on_breakpoint(t, View(s.y, n));
         if (t < t_end && !near(t, t_end)) restart(t);
       }
     }

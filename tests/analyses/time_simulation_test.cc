@@ -108,6 +108,84 @@ TEST(TimeSimulationModule, StepLoadEqualsTheExactSolutionOfTheLoop) {
   }
 }
 
+// Digital controllers sampled in time (digital: sampled) against the
+// sampled-data model the stability verdict is taken from
+// (ClosedLoopModalSolver::Analysed: the reduced kOpen plant discretised
+// exactly with its zero-order hold and delay, linalg/sampled.h, and the
+// Tustin controllers): the machine of time_step.yaml with its PD controller
+// digital at 10 kHz with a 30 us computation delay (not a whole number of
+// samples: the hold's output straddles two samples), a 0.1 V step injected
+// at the left y controller input from t = 0. At every sample instant the
+// controller inputs of the time simulation (the CVODE integration of the
+// continuous plant between samples, the discrete controllers stepped and
+// their commands held at the breakpoints) equal the recursion x[k+1] =
+// A x[k] + B u, y[k] = C x[k] + D u of that model to 1e-6 of their peak
+// (measured: 4e-9; the same run without the 30 us delay is 2 % off), and
+// differ from the delay model's run (by 4 % of the peak, measured).
+TEST(TimeSimulationModule, SampledControllersMatchTheSampledDataModel) {
+  const std::vector<std::string> sets = {
+      "controllers.0.digital.sample_rate=10 kHz",
+      "controllers.0.digital.computation_delay=30 us",
+      "analyses.time_simulation.inputs.0.signal=inject.left.y",
+      "analyses.time_simulation.inputs.0.step=0.1 V",
+      "analyses.time_simulation.inputs.0.at=0 s",
+      "analyses.time_simulation.duration=20 ms",
+      "analyses.time_simulation.output_step=0.1 ms",
+      "analyses.time_simulation.tolerances.relative=1e-10",
+      "analyses.time_simulation.tolerances.displacement=1e-12 m",
+      "analyses.time_simulation.tolerances.states=1e-12",
+      "analyses.time_simulation.outputs.0=ctrl_in.left.y",
+  };
+  std::vector<std::string> sampled = sets;
+  sampled.push_back("analyses.time_simulation.digital=sampled");
+  const Study st = LoadStudy(SourcePath(kStudy), sampled);
+  ASSERT_TRUE(st.controllers[0].digital.enabled());
+  const RunResults res = RunAnalyses(st);
+  const TimeSimulationOutput& r = Output(res);
+  EXPECT_NEAR(r.sample_rate_hz, 1e4, 1e-9);
+  EXPECT_GE(r.samples_taken, 200);
+
+  const ClosedLoopSetup setup = MakeClosedLoopSetup(st);
+  const ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
+                                     MakeClosedLoopOptions(st), MaxClosedLoopSpeed(st));
+  const double w = RpmToRadPerSec(6000.0);
+  const AnalysedLoop an = solver.Analysed(w);
+  ASSERT_NEAR(an.T, 1e-4, 1e-15);
+  int axis = -1;
+  for (size_t k = 0; k < an.inputs.size(); ++k)
+    if (an.inputs[k].name == "inject.left.y") axis = static_cast<int>(k);
+  ASSERT_GE(axis, 0);
+  ASSERT_EQ(an.outputs[axis].name, "ctrl_in.left.y");
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(an.B.cols());
+  u(axis) = 0.1;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(an.A.rows());
+  std::vector<double> ref;
+  for (int k = 0; k <= 200; ++k) {
+    ref.push_back((an.C * x + an.D * u)(axis));
+    x = an.A * x + an.B * u;
+  }
+  const int c = Column(r, "ctrl_in.left.y");
+  double err = 0.0, peak = 0.0;
+  int compared = 0;
+  for (size_t k = 0; k < r.time.size(); ++k) {
+    const long s = std::lround(r.time[k] / 1e-4);
+    if (s > 200 || std::abs(r.time[k] - s * 1e-4) > 1e-12) continue;
+    err = std::max(err, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref[s]));
+    peak = std::max(peak, std::abs(ref[s]));
+    ++compared;
+  }
+  EXPECT_EQ(compared, 201);
+  ASSERT_GT(peak, 0.0);
+  EXPECT_LT(err / peak, 1e-6) << "peak " << peak;
+  // The delay model (the default) is a different, continuous loop.
+  const TimeSimulationOutput& d = Output(RunAnalyses(LoadStudy(SourcePath(kStudy), sets)));
+  double diff = 0.0;
+  for (size_t k = 0; k < d.time.size() && k < r.time.size(); ++k)
+    diff = std::max(diff, std::abs(d.values(static_cast<Eigen::Index>(k), c) -
+                                   r.values(static_cast<Eigen::Index>(k), c)));
+  EXPECT_GT(diff / peak, 1e-4);
+}
+
 // The ground's acceleration is the inertial load -M a on every mass. Settled
 // under a = 1 gn (y), the bearings carry the rotor: the actuator forces
 // Ki ic + Ks r of the two y axes add up to m_rotor a (force balance; the
@@ -696,6 +774,7 @@ TEST(TimeSimulationModule, BadInputIsAnErrorAtTheValue) {
        "clearance"},
       {"analyses.time_simulation.catcher.stiffness=-1e8 N/m", "stiffness"},
       {"analyses.time_simulation.actuator=quadratic", "actuator"},
+      {"analyses.time_simulation.digital=sampled", "'sampled' needs digital controllers"},
       {"analyses.time_simulation.catcher.stiffness=1e8 N/m' --set "
        "'analyses.time_simulation.catcher.surface=middle",
        "surface"},

@@ -78,6 +78,10 @@ struct TimeSimulationOptions : AnalysisOptions {
   bool voltage_saturation = false;
   bool current_saturation = false;  ///< the amplifier's max_current
   bool nonlinear_actuator = false;  ///< the actuators' force law instead of Ki i + Ks x
+  /// Digital controllers sampled in time (digital: sampled): the discrete
+  /// controllers updated at the samples, their commands held; otherwise
+  /// their continuous delay model.
+  bool sampled = false;
   CatcherOptions catcher;
   std::vector<std::string> outputs;  ///< closed-loop output names
   double settling_band = 0.05;       ///< fraction of each displacement's peak
@@ -145,6 +149,9 @@ struct TimeSimulationOutput : AnalysisOutput {
   /// the next output sample). Empty axis: none.
   std::string pole_contact_axis;
   double pole_contact_time = 0.0;
+  /// With digital: sampled, the sample rate (Hz) and the samples taken.
+  double sample_rate_hz = 0.0;
+  long samples_taken = 0;
   TimeIntegrationStats stats;
   int reduced_states = 0, structural_modes = 0;  ///< reduced_states: at t = 0
   /// With `initial.mode`: the eigenvalue the run starts in (1/s, rad/s).

@@ -222,6 +222,12 @@ class ClosedLoopModalSolver {
   Eigen::MatrixXd ReducedMatrix(double omega, int m, Eigen::MatrixXd* B = nullptr,
                                 Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                                 Eigen::MatrixXd* T = nullptr) const;
+  /// The same reduction of the kOpen plant (no controller states and no
+  /// amplifier delay; inputs command_in.<axis>): the plant a sampled
+  /// controller drives through its hold (the time simulation's sampled mode).
+  Eigen::MatrixXd ReducedOpenMatrix(double omega, int m, Eigen::MatrixXd* B = nullptr,
+                                    Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
+                                    Eigen::MatrixXd* T = nullptr) const;
 
   const ClosedLoopDefinition& definition() const { return def_; }
   int retained_modes() const { return n_; }

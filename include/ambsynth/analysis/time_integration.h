@@ -41,6 +41,9 @@ struct OdeSystem {
   /// Called at each located root with the roots that changed sign (+1 rising,
   /// -1 falling, 0 none); the integration restarts from (t, x) afterwards.
   std::function<void(double t, const Eigen::VectorXd& x, const std::vector<int>& crossed)> on_root;
+  /// Called at each breakpoint reached, with the state there, before the
+  /// integration restarts from it (e.g. a sampled controller's update).
+  std::function<void(double t, const Eigen::VectorXd& x)> on_breakpoint;
 };
 
 struct TimeIntegrationOptions {

@@ -21,6 +21,7 @@
 //       runout: true              # the study's disturbances.runout at `speed`
 //       saturation: {voltage: true, current: true}  # at max_voltage, max_current
 //       actuator: nonlinear  # the magnets' force law and flux linkage (default: linear)
+//       digital: sampled          # digital controllers sampled in time (default: delay_model)
 //       catcher: {stiffness: 1e8 N/m, damping: 500 N*s/m, friction: 0.1,
 //                 journal_radius: 25 mm, surface: outer, clearance: 254 um}
 //       outputs: [disp.brg_left.x, voltage.brg_left.x, node40.x]
@@ -31,12 +32,15 @@
 // structure reduced on the closed-loop modal basis (the retained modes of
 // numerics.modes, analysis/closed_loop_modal.h ReducedMatrix: the same model
 // the stability verdict is taken from), the coils with their current loops,
-// the sensors and the controllers; a digital controller enters as its
-// continuous delay model (the analog prototype with a Pade approximant of
-// the sample-and-hold and computation delay), not as a sampled-data
-// controller. States start at zero: the rotor levitated and centred at the
-// bias point, every state a deviation from it; the study's gravity is not
-// applied (the static sag of the linear loop superposes on the response).
+// the sensors and the controllers. A digital controller enters by default
+// as its continuous delay model (the analog prototype with a Pade
+// approximant of the sample-and-hold and computation delay); with `digital:
+// sampled` it is sampled in time: the kOpen plant integrated between
+// samples, the discrete (Tustin) controllers stepped at every sample and
+// their commands held from the sample plus the computation and amplifier
+// delays (see "Sampled controllers" below). States start at zero: the rotor levitated and centred
+// at the bias point, every state a deviation from it; the study's gravity is not applied (the
+// static sag of the linear loop superposes on the response).
 //
 // Speed profiles. A run-up or coast-down (a rate from `from` to `to`, held at
 // `from` until `start`) or a table (linear between its points, held after
@@ -117,6 +121,20 @@
 // naming the axis and time (the force law is singular at the pole face;
 // catcher bearings, where modelled, stop the rotor first).
 //
+// Sampled controllers (digital: sampled; every controller digital at one
+// sample rate). Exactly the sampled-data model of the stability verdict
+// (analysis/closed_loop_modal.h Analysed) integrated in time: at t_k = k T
+// each axis's controller input e_k is read, its discrete chain steps, and
+// the DAC holds u_k from t_k + tau (tau = computation_delay + the
+// amplifier's delay) to the next update; every sample and update instant is
+// a breakpoint, so the plant's input is piecewise constant and the
+// integration restarts at each (the cost: about two restarts per sample,
+// 20 kHz on the flagship). Tracking notches over a speed profile are
+// re-discretised at each sample; a profile across a notch schedule switch
+// is refused with sampled controllers (not carried over yet), and so is
+// initial.mode. saturation.current limits the held command (the current
+// reference ga u_k at max_current - bias) and times it between updates.
+//
 // Catcher bearings. With a `catcher` block every magnetic bearing has a
 // backup bearing at its rotor node, acting between rotor and stator node
 // (or ground), with the bearing's catcher_clearance (or catcher.clearance)
@@ -159,10 +177,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <limits>
 
 #include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/control/digital.h"
 #include "ambsynth/core/files.h"
 #include "ambsynth/core/units.h"
 #include "ambsynth/linalg/dense_eigen.h"
@@ -516,6 +536,29 @@ class TimeSimulationModule final : public AnalysisModule {
       ir.Finish();
     }
     if (!(o.settling_band < 1)) c.Fail("settling_band", "a fraction below 1 (e.g. 5 %)");
+    o.sampled = c.Choice("digital", {"delay_model", "sampled"}, "delay_model") == "sampled";
+    if (o.sampled) {
+      double period = -1.0;
+      for (const ControllerSpec& k : study.controllers) {
+        if (!k.digital.enabled())
+          c.Fail("digital", "'sampled' needs digital controllers (a sample_rate on every one)");
+        if (period >= 0 && k.digital.SamplePeriod() != period)
+          c.Fail("digital", "'sampled' needs one sample rate for every controller");
+        period = k.digital.SamplePeriod();
+      }
+      if (o.initial_mode_hz > 0)
+        c.Fail("digital", "'sampled' does not start in a mode (initial.mode: the delay model's)");
+      for (const ControllerSpec& k : study.controllers)
+        for (const NotchSpec& n : k.notches)
+          for (double w = o.profile.Min(); !o.profile.constant() && w <= o.profile.Max();
+               w += o.speed_step / 4)
+            if (n.OnAt(w, k.min_tracking_frequency) !=
+                n.OnAt(o.profile.Min(), k.min_tracking_frequency))
+              c.Fail("digital",
+                     fmt::format("'sampled' across a notch schedule switch (notch '{}' near {:.0f} "
+                                 "rpm) is not supported yet; digital: delay_model crosses it",
+                                 n.name, RadPerSecToRpm(w)));
+    }
     c.Finish();
     if (study.bearings.empty())
       throw InputError(block.mark(), "time_simulation needs magnetic bearings and controllers",
@@ -654,6 +697,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     int disp = -1, current = -1, voltage = -1, command = -1, ctrl_in = -1, ic = -1, z = -1;
     int xc = -1, nxc = 0;  // the controller's states (first index, count)
     int iforce = -1;       // the state of the current the force follows (ie with eddy currents)
+    int cmd_in = -1;       // sampled controllers: the plant's command input
     double L = 0.0, vmax = 0.0, bias = 0.0, ga = 0.0, kpa = 0.0, imax = 0.0;
     double Ki = 0.0, Ks = 0.0;
     int bearing = 0;
@@ -725,8 +769,10 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     for (int k = 0; k <= steps; ++k) {
       const double wk = k == steps ? hi : lo + k * (hi - lo) / steps;
       Eigen::MatrixXd Bk, Ck, Dk;
-      s.As.push_back(
-          solver.ReducedMatrix(model_speed(s, wk), 0, &Bk, &Ck, &Dk, k == 0 ? &s.T : nullptr));
+      s.As.push_back(o.sampled ? solver.ReducedOpenMatrix(model_speed(s, wk), 0, &Bk, &Ck, &Dk,
+                                                          k == 0 ? &s.T : nullptr)
+                               : solver.ReducedMatrix(model_speed(s, wk), 0, &Bk, &Ck, &Dk,
+                                                      k == 0 ? &s.T : nullptr));
       if (s.As.back().rows() != s.As.front().rows())
         throw std::runtime_error(fmt::format(
             "time_simulation: the loop's state count changes at {:.0f} rpm", RadPerSecToRpm(wk)));
@@ -735,7 +781,8 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
       s.Ds.push_back(Dk);
       s.grid.push_back(wk);
     }
-    s.blocks = AssembleClosedLoop(def, model_speed(s, s.grid.front()));
+    s.blocks = AssembleClosedLoop(def, model_speed(s, s.grid.front()),
+                                  o.sampled ? ControllerForm::kOpen : ControllerForm::kStates);
     s.n = static_cast<int>(s.As.front().rows());
     const ClosedLoopBlocks& blocks = s.blocks;
     const int nq = blocks.nq();
@@ -812,6 +859,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         x.voltage = SignalIndex(blocks.outputs, signal_name::Voltage(b.name, a));
         x.command = SignalIndex(blocks.outputs, signal_name::Command(b.name, a));
         x.ctrl_in = SignalIndex(blocks.outputs, signal_name::CtrlIn(b.name, a));
+        if (o.sampled) x.cmd_in = SignalIndex(blocks.inputs, signal_name::CommandIn(b.name, a));
         x.ic = 2 * m + SignalIndex(blocks.w_states, x.name + ".ic");
         x.z = 2 * m + SignalIndex(blocks.w_states, x.name + ".current_loop_integral");
         const int ie = find_state(blocks.w_states, x.name + ".eddy_current");
@@ -902,9 +950,13 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
       o.runout ? study.disturbances.runout : std::vector<RunoutSpec>{});
   Eigen::VectorXd u(nu);
   double acc[2] = {0, 0};
+  // Sampled controllers: the commands held by the DAC (one per axis).
+  std::vector<double> held(seg.axes.size(), 0.0);
   const auto input_at = [&](double t) {
     u.setZero();
     acc[0] = acc[1] = 0.0;
+    if (o.sampled)
+      for (size_t j = 0; j < held.size(); ++j) u(S->axes[j].cmd_in) = held[j];
     for (const Driven& d : driven) {
       const double v = d.f.Value(t);
       if (d.accel >= 0)
@@ -921,7 +973,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     }
   };
 
-  const bool clip = o.voltage_saturation, limit = o.current_saturation;
+  const bool clip = o.voltage_saturation, limit = o.current_saturation && !o.sampled;
   // The current loop's reference ga u of axis j (A).
   const auto reference = [&](int j, const Eigen::VectorXd& x) {
     const Axis& a = S->axes[j];
@@ -1110,7 +1162,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   std::vector<double> limited(na, -1.0);
   res.current_limit_time.assign(na, 0.0);
   res.current_limit_first.assign(na, -1.0);
-  res.current_limit_modelled = limit;
+  res.current_limit_modelled = o.current_saturation;
   const int nr = (clip ? na : 0) + (limit ? na : 0) + nc + (nonlinear ? na : 0);
   if (nr > 0) {
     sys.roots = nr;
@@ -1265,6 +1317,94 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
         fmt::format("free decay from the loop's mode at {:.6g} Hz, damping ratio {:.4g}",
                     res.initial_imag / (2 * kPi), -res.initial_real / std::abs(e.values(best))));
   }
+  // Sampled digital controllers (digital: sampled): at each sample instant
+  // t_k = k T the controller input e_k (ctrl_in, the anti-aliased sensor
+  // signal plus any injection) is read, the discrete controller (Tustin,
+  // control/digital.h DiscretizeController) steps, u_k = Cd xc + Dd e_k,
+  // xc <- Ad xc + Bd e_k, and the DAC holds u_k from t_k + tau on (tau: the
+  // computation delay plus the amplifier's delay, exact), as the sampled-data
+  // verdict models it (analysis/closed_loop_modal.h Analysed). The plant is
+  // the kOpen loop (its command input driven by the held value); sample and
+  // update instants are breakpoints. With saturation.current the held
+  // command is limited at the DAC.
+  const double Ts = o.sampled ? def.controllers[0].digital.SamplePeriod() : 0.0;
+  std::vector<DiscreteStateSpace> dctl;
+  std::vector<Eigen::VectorXd> xd;
+  std::vector<double> tau;
+  std::vector<std::deque<std::pair<double, double>>> pending(na);
+  bool tracking = false;
+  long next_sample = 0;
+  if (o.sampled) {
+    for (int j = 0; j < na; ++j) {
+      dctl.push_back(DiscretizeController(def.controllers[j], o.speed));
+      xd.push_back(Eigen::VectorXd::Zero(dctl.back().states()));
+      tau.push_back(def.controllers[j].digital.computation_delay +
+                    def.bearings[j / 2].amplifier.delay);
+      for (const NotchSpec& nt : def.controllers[j].notches) tracking |= nt.tracking;
+    }
+    for (long k = 1; k * Ts < o.duration; ++k) {
+      breaks.push_back(k * Ts);
+      for (double d : tau)
+        if (d > 0) breaks.push_back(k * Ts + d);
+    }
+    for (double d : tau)
+      if (d > 0) breaks.push_back(d);
+    res.sample_rate_hz = 1.0 / Ts;
+  }
+  const auto near_time = [](double a, double b) {
+    return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
+  };
+  const auto hold = [&](int j, double t, double v) {  // the DAC's update
+    held[j] = v;
+    if (!o.current_saturation) return;
+    const Axis& a = S->axes[j];
+    const double lim = a.imax / a.ga;
+    const bool at = std::abs(v) >= lim;
+    if (at) held[j] = std::copysign(lim, v);
+    if (at && limited[j] < 0) {
+      limited[j] = t;
+      if (res.current_limit_first[j] < 0) res.current_limit_first[j] = t;
+      ++res.current_limit_events;
+    } else if (!at && limited[j] >= 0) {
+      res.current_limit_time[j] += t - limited[j];
+      limited[j] = -1.0;
+    }
+  };
+  const auto sample = [&](double t, const Eigen::VectorXd& x) {
+    for (int j = 0; j < na; ++j)
+      while (!pending[j].empty() &&
+             (pending[j].front().first <= t || near_time(pending[j].front().first, t))) {
+        hold(j, pending[j].front().first, pending[j].front().second);
+        pending[j].pop_front();
+      }
+    const double tk = static_cast<double>(next_sample) * Ts;
+    if (!(near_time(t, tk) || t > tk)) return;
+    ++next_sample;
+    ++res.samples_taken;
+    if (tracking && !o.profile.constant())
+      for (int j = 0; j < na; ++j)
+        dctl[j] = DiscretizeController(def.controllers[j], o.profile.At(t));
+    input_at(t);
+    const Eigen::VectorXd yk = lerp_mul(S->Cs, x) + lerp_mul(S->Ds, u);
+    for (int j = 0; j < na; ++j) {
+      const DiscreteStateSpace& c = dctl[j];
+      const double e = yk(S->axes[j].ctrl_in);
+      double uk = c.D(0, 0) * e;
+      if (c.states() > 0) {
+        uk += c.C.row(0).dot(xd[j]);
+        xd[j] = c.A * xd[j] + c.B.col(0) * e;
+      }
+      if (tau[j] > 0)
+        pending[j].emplace_back(t + tau[j], uk);
+      else
+        hold(j, t, uk);
+    }
+  };
+  if (o.sampled) {
+    sys.on_breakpoint = sample;
+    sample(0.0, x0);
+  }
+
   // Integrate segment by segment; at a schedule switch the state is carried
   // into the next segment's model: the structural and the coil, sensor and
   // delay states by name, each controller's states by its blocks
@@ -1432,10 +1572,16 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
       "the closed loop of the analysed model: {} structural modes of the closed-loop basis, {} "
       "states",
       m, n));
-  if (IsSampledData(def.controllers))
+  if (o.sampled)
+    res.notes.push_back(fmt::format(
+        "digital controllers sampled in time at {:.6g} Hz ({} samples): discrete (Tustin) "
+        "controllers updated at the samples, each command held from its sample plus the "
+        "computation and amplifier delay",
+        res.sample_rate_hz, res.samples_taken));
+  else if (IsSampledData(def.controllers))
     res.notes.push_back(
         "digital controllers as their continuous delay model (Pade approximant of the "
-        "sample-and-hold and computation delay), not sampled in time");
+        "sample-and-hold and computation delay), not sampled in time (digital: sampled)");
   res.notes.push_back(
       fmt::format("{}; states start at the centred, levitated bias point; gravity not applied",
                   o.profile.constant() ? "constant speed"
@@ -1488,6 +1634,9 @@ void TimeSimulationModule::Write(const AnalysisOutput& output, const std::string
     j["speed_profile"] = {{"time_s", r.profile.times}, {"speed_rpm", rpm}};
   }
   j["duration_s"] = r.duration;
+  if (r.sample_rate_hz > 0)
+    j["digital"] = {
+        {"mode", "sampled"}, {"sample_rate_hz", r.sample_rate_hz}, {"samples", r.samples_taken}};
   if (!r.pole_contact_axis.empty())
     j["pole_contact"] = {{"axis", r.pole_contact_axis}, {"time_s", r.pole_contact_time}};
   j["samples"] = r.time.size();
