@@ -1,6 +1,7 @@
 #include "ambsynth/report/run_output.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -383,16 +384,26 @@ std::vector<VerdictLine> VerdictLines(const Study& study, const RunResults& res)
     const auto& o = study.harmonic_response.options;
     if (h.complete() && !res.harmonic.unbalance.empty()) {
       double af = 0.0;
-      int failing = 0, coarse = 0;
+      int failing = 0, coarse = 0, shoulders = 0;
       for (const auto& p : res.api617) {
         if (std::isfinite(p.amplification_factor)) af = std::max(af, p.amplification_factor);
         if (!p.meets) ++failing;
-        if (!p.resolved) ++coarse;
+        if (!std::isfinite(p.amplification_factor))
+          ++shoulders;
+        else if (!p.resolved)
+          ++coarse;
       }
+      std::vector<std::string> flags;
+      if (coarse > 0)
+        flags.push_back(
+            fmt::format("{} under-resolved by the speed grid: AF a lower bound", coarse));
+      if (shoulders > 0)
+        flags.push_back(fmt::format(
+            "{} without a half-power point on one side: no AF, judged against the largest "
+            "margin",
+            shoulders));
       const std::string unresolved =
-          coarse == 0
-              ? std::string()
-              : fmt::format(" ({} under-resolved by the speed grid: AF a lower bound)", coarse);
+          flags.empty() ? std::string() : fmt::format(" ({})", fmt::join(flags, "; "));
       if (res.api617.empty())
         out.push_back({true, "API 617: no peak of the imbalance response on the speed grid"});
       else if (o.max_operating_speed > 0)

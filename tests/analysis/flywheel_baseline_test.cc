@@ -104,8 +104,10 @@ TEST(FlywheelBaseline, FlagshipIsStableOverEveryRetainedModeWithinTheAmplifier) 
   // (AF 2.9-3.1), two shoulders of the bearings' relative motion near 341
   // and 353 rpm without an upper half-power point (judged against the
   // largest requirement, 16 %), every separation margin met.
-  EXPECT_NE(r.err.find("API 617: 10 peak(s) of the imbalance response, AF 14.20 at most; every "
-                       "separation margin met against the 20000 rpm operating speed"),
+  EXPECT_NE(r.err.find("API 617: 10 peak(s) of the imbalance response (2 without a half-power "
+                       "point on one side: no AF, judged against the largest margin), AF 14.20 "
+                       "at most; every separation margin met against the 20000 rpm operating "
+                       "speed"),
             std::string::npos)
       << r.err;
   const auto api = Table(out + "/api617.csv");
