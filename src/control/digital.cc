@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "ambsynth/control/blocks.h"
 
@@ -185,6 +188,74 @@ DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega
   chain.D = -chain.D;
   for (const DiscreteStateSpace& g : series) chain = Series(chain, g);
   return chain;
+}
+
+Eigen::VectorXd TransferDiscreteControllerStates(const ControllerSpec& spec, double omega_from,
+                                                 double omega_to, const Eigen::VectorXd& x,
+                                                 double e) {
+  CheckDigitalChain(spec);
+  const double T = spec.digital.SamplePeriod();
+  // The chain as DiscretizeController builds it: the P + I + D sum (with
+  // the sign e = -y) first, then each series block, states in that order.
+  struct Part {
+    std::string name;
+    DiscreteStateSpace g;
+  };
+  const auto parts = [&](double omega) {
+    std::vector<Part> out;
+    std::optional<DiscreteStateSpace> pid;
+    for (const Block& b : Chain(spec, omega)) {
+      DiscreteStateSpace g = Tustin(b.realize(), T, PrewarpAt(spec.digital, b.w_char));
+      if (b.pid)
+        pid = pid ? Parallel(*pid, g) : std::move(g);
+      else
+        out.push_back({b.name, std::move(g)});
+    }
+    pid->C = -pid->C;
+    pid->D = -pid->D;
+    out.insert(out.begin(), Part{"pid", std::move(*pid)});
+    return out;
+  };
+  const std::vector<Part> from = parts(omega_from), to = parts(omega_to);
+  std::vector<std::pair<std::string, Eigen::VectorXd>> kept;
+  Eigen::Index at = 0;
+  for (const Part& p : from) {
+    const Eigen::Index k = p.g.states();
+    if (at + k > x.size()) break;
+    kept.emplace_back(p.name, x.segment(at, k));
+    at += k;
+  }
+  Eigen::Index total = 0;
+  for (const Part& p : from) total += p.g.states();
+  if (total != x.size())
+    throw std::invalid_argument(fmt::format(
+        "the digital controller has {} states at {} rad/s, got {}", total, omega_from, x.size()));
+  total = 0;
+  for (const Part& p : to) total += p.g.states();
+  Eigen::VectorXd out(total);
+  at = 0;
+  double v = e;  // the sample entering the block
+  for (const Part& p : to) {
+    const DiscreteStateSpace& g = p.g;
+    const Eigen::Index k = g.states();
+    Eigen::VectorXd xb = Eigen::VectorXd::Zero(k);
+    bool found = false;
+    for (const auto& [name, xs] : kept)
+      if (name == p.name && xs.size() == k) {
+        xb = xs;
+        found = true;
+      }
+    if (!found && k > 0) {
+      // Switched on: its equilibrium for the constant input v, x = A x + B v.
+      const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(k, k) - g.A;
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+      if (lu.isInvertible()) xb = lu.solve(g.B.col(0) * v);
+    }
+    if (k > 0) out.segment(at, k) = xb;
+    v = (k > 0 ? g.C.row(0).dot(xb) : 0.0) + g.D(0, 0) * v;
+    at += k;
+  }
+  return out;
 }
 
 Complex DiscreteControllerTf(const ControllerSpec& spec, double omega, Complex z) {

@@ -589,6 +589,34 @@ TEST(TimeSimulationModule, NotchSwitchesCarryTheLoopAcrossTheSchedule) {
   EXPECT_EQ(sw[1]["switched"], "off: n2000");
 }
 
+// The same switches with the controller digital at 10 kHz and sampled in
+// time (digital: sampled): the discrete chain's states are carried at the
+// first sample after each switch (TransferDiscreteControllerStates, a notch
+// switched on at its equilibrium), and the rotor stays at rest under its load
+// as in the continuous case, to 1e-6 (starting the notch from zero states
+// instead moves the command by 0.12 of its static value: measured with that
+// mutation when writing this test).
+TEST(TimeSimulationModule, SampledControllersCarryTheLoopAcrossTheSchedule) {
+  const Study st = LoadStudy(
+      SourcePath("tests/analyses/data/time_switch.yaml"),
+      {"controllers.0.digital.sample_rate=10 kHz", "analyses.time_simulation.digital=sampled"});
+  const RunResults res = RunAnalyses(st);
+  const TimeSimulationOutput& r = Output(res);
+  ASSERT_EQ(r.switches.size(), 2u);
+  EXPECT_GT(r.samples_taken, 5000);
+  size_t at = 0;
+  while (r.time[at] < 0.4 - 1e-12) ++at;
+  for (const char* name : {"disp.right.y", "command.left.y", "node15.y"}) {
+    const int c = Column(r, name);
+    const double ref = r.values(static_cast<Eigen::Index>(at), c);
+    ASSERT_GT(std::abs(ref), 0.0) << name;
+    double dev = 0.0;
+    for (size_t k = at; k < r.time.size(); ++k)
+      dev = std::max(dev, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref));
+    EXPECT_LT(dev / std::abs(ref), 1e-6) << name << ": static value " << ref;
+  }
+}
+
 // After the switches the loop is the one the linear analyses take at that
 // speed: the same machine under its sensor runout (1X, 2X and 5X) instead of
 // the load, through the switches by 0.11 s and held at 5000 rpm, settles to

@@ -279,6 +279,46 @@ TEST(DiscreteStateSpaceTest, SeriesAndParallelMultiplyAndAdd) {
 
 // ---- The digital chain -----------------------------------------------------------------------
 
+// Crossing a notch schedule switch in a digital chain
+// (TransferDiscreteControllerStates): the seed's flywheel chain at 20 kHz
+// across 8000 rpm, where its 1X notch switches on (its other tracking
+// notches left out: their discrete realisations move with the speed, which
+// would change the output by itself), with arbitrary states and input
+// sample. Blocks on both sides keep their states; the switched-on
+// notch starts at its equilibrium (x = A x + B v on its states: they do not
+// move), and as a Tustin notch keeps the unit gain at zero frequency the
+// chain's output is the same before and after (bumpless, to rounding);
+// switching off again restores the states exactly.
+TEST(DigitalControllerTest, NotchSwitchCarriesTheStatesBumplessly) {
+  ControllerSpec c = Flywheel002(20000.0);
+  c.notches = {c.notches[0], c.notches[1], c.notches[6]};  // 1X, 10500, 7500
+  const double below = 7999.0 * kRpm, above = 8000.0 * kRpm;
+  const DiscreteStateSpace g0 = DiscretizeController(c, below), g1 = DiscretizeController(c, above);
+  ASSERT_EQ(g1.states(), g0.states() + 2);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(g0.states(), -1.0, 2.0);
+  const double e = 0.37;
+  const Eigen::VectorXd x1 = TransferDiscreteControllerStates(c, below, above, x0, e);
+  ASSERT_EQ(x1.size(), g1.states());
+  const double y0 = g0.C.row(0).dot(x0) + g0.D(0, 0) * e;
+  const double y1 = g1.C.row(0).dot(x1) + g1.D(0, 0) * e;
+  EXPECT_NEAR(y1, y0, 1e-11 * std::abs(y0));
+  // The new states: the old ones with two inserted; those two do not move.
+  int moved = 0;
+  const Eigen::VectorXd next = g1.A * x1 + g1.B.col(0) * e;
+  Eigen::Index notch = -1;
+  for (Eigen::Index k = 0; k + 2 <= x1.size(); ++k)
+    if (x1.head(k).isApprox(x0.head(k)) &&
+        x1.tail(x1.size() - k - 2).isApprox(x0.tail(x0.size() - k)) &&
+        (k == 0 || x1.head(k) == x0.head(k)))
+      notch = k;
+  ASSERT_GE(notch, 0);
+  for (Eigen::Index k = notch; k < notch + 2; ++k)
+    if (std::abs(next(k) - x1(k)) > 1e-9 * (1.0 + std::abs(x1(k)))) ++moved;
+  EXPECT_EQ(moved, 0);
+  EXPECT_EQ(TransferDiscreteControllerStates(c, above, below, x1, e), x0);
+  EXPECT_THROW(TransferDiscreteControllerStates(c, below, above, x1, e), std::invalid_argument);
+}
+
 TEST(DigitalControllerTest, Flywheel002StateSpaceMatchesFormulas) {
   for (bool prewarp : {true, false}) {
     SCOPED_TRACE(prewarp);

@@ -100,6 +100,19 @@ DiscreteStateSpace Tustin(const StateSpace& g, double T, double prewarp_w);
 /// CheckController, and "sample_rate: ..." for an analog spec (sample_rate_hz = 0).
 DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega);
 
+/// The digital chain's states after its notch schedule changes between spin
+/// speeds `omega_from` and `omega_to`, given its states `x`
+/// (DiscretizeController at `omega_from`) and its input sample `e`: as
+/// TransferControllerStates (control/controller.h) for the discrete blocks: a
+/// block present at both speeds keeps its states, a block switched on starts
+/// at its equilibrium for its input held constant (x = (I - A)^-1 B v; a
+/// Tustin block keeps the analog block's gain at zero frequency, 1 for a
+/// notch), a block switched off is dropped. Throws std::invalid_argument when
+/// `x` does not have the chain's state count at `omega_from`.
+Eigen::VectorXd TransferDiscreteControllerStates(const ControllerSpec& spec, double omega_from,
+                                                 double omega_to, const Eigen::VectorXd& x,
+                                                 double e);
+
 /// The same chain evaluated from the block formulas (the *Tf functions of control/blocks.h at
 /// s = c_block (z - 1) / (z + 1), c_block of each block's prewarping). Throws as
 /// DiscretizeController.

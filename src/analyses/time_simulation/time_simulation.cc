@@ -131,9 +131,11 @@
 // integration restarts at each (the cost: about two restarts per sample,
 // 20 kHz on the flagship). Tracking notches over a speed profile are
 // re-discretised at each sample; a profile across a notch schedule switch
-// is refused with sampled controllers (not carried over yet), and so is
-// initial.mode. saturation.current limits the held command (the current
-// reference ga u_k at max_current - bias) and times it between updates.
+// is crossed at the first sample after it, the discrete controllers' states
+// carried block by block (control/digital.h TransferDiscreteControllerStates:
+// a notch switched on starts at its equilibrium). initial.mode is refused. saturation.current
+// limits the held command (the current reference ga u_k at max_current - bias) and times it between
+// updates.
 //
 // Catcher bearings. With a `catcher` block every magnetic bearing has a
 // backup bearing at its rotor node, acting between rotor and stator node
@@ -548,16 +550,6 @@ class TimeSimulationModule final : public AnalysisModule {
       }
       if (o.initial_mode_hz > 0)
         c.Fail("digital", "'sampled' does not start in a mode (initial.mode: the delay model's)");
-      for (const ControllerSpec& k : study.controllers)
-        for (const NotchSpec& n : k.notches)
-          for (double w = o.profile.Min(); !o.profile.constant() && w <= o.profile.Max();
-               w += o.speed_step / 4)
-            if (n.OnAt(w, k.min_tracking_frequency) !=
-                n.OnAt(o.profile.Min(), k.min_tracking_frequency))
-              c.Fail("digital",
-                     fmt::format("'sampled' across a notch schedule switch (notch '{}' near {:.0f} "
-                                 "rpm) is not supported yet; digital: delay_model crosses it",
-                                 n.name, RadPerSecToRpm(w)));
     }
     c.Finish();
     if (study.bearings.empty())
@@ -1334,6 +1326,8 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   std::vector<std::deque<std::pair<double, double>>> pending(na);
   bool tracking = false;
   long next_sample = 0;
+  double dspeed = o.speed;                      // the speed the controllers were discretised at
+  std::vector<bool> dsched = schedule(dspeed);  // and their notch schedule there
   if (o.sampled) {
     for (int j = 0; j < na; ++j) {
       dctl.push_back(DiscretizeController(def.controllers[j], o.speed));
@@ -1381,11 +1375,24 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     if (!(near_time(t, tk) || t > tk)) return;
     ++next_sample;
     ++res.samples_taken;
-    if (tracking && !o.profile.constant())
-      for (int j = 0; j < na; ++j)
-        dctl[j] = DiscretizeController(def.controllers[j], o.profile.At(t));
     input_at(t);
     const Eigen::VectorXd yk = lerp_mul(S->Cs, x) + lerp_mul(S->Ds, u);
+    if (!o.profile.constant()) {
+      // The speed moved: tracking notches re-discretised; a schedule switch
+      // crossed since the last sample carries the states over block by block
+      // (TransferDiscreteControllerStates) at this sample.
+      const double w = o.profile.At(t);
+      const bool switched = schedule(w) != dsched;
+      if (switched || tracking)
+        for (int j = 0; j < na; ++j) {
+          if (switched)
+            xd[j] = TransferDiscreteControllerStates(def.controllers[j], dspeed, w, xd[j],
+                                                     yk(S->axes[j].ctrl_in));
+          dctl[j] = DiscretizeController(def.controllers[j], w);
+        }
+      if (switched) dsched = schedule(w);
+      dspeed = w;
+    }
     for (int j = 0; j < na; ++j) {
       const DiscreteStateSpace& c = dctl[j];
       const double e = yk(S->axes[j].ctrl_in);
@@ -1427,7 +1434,7 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
     const Eigen::VectorXd yo = lerp_mul(from.Cs, x) + lerp_mul(from.Ds, u);
     S = keep;
     const double w = o.profile.At(t);
-    for (int j = 0; j < na; ++j) {
+    for (int j = 0; j < na && !o.sampled; ++j) {  // sampled: the controllers are outside
       const Axis &a = from.axes[j], &b = to.axes[j];
       const Eigen::VectorXd xc =
           a.nxc > 0 ? Eigen::VectorXd(x.segment(2 * m + a.xc, a.nxc)) : Eigen::VectorXd();
