@@ -239,12 +239,7 @@ TimeIntegrationStats IntegrateOde(
   std::vector<int> found(std::max(system.roots, 0));
   for (double tout : output_times) {
     if (stop && stop()) break;
-    // Times closer than `near` are one time (an output k h and a breakpoint
-    // written as the same decimal differ in the last bits; CVODE cannot step
-    // across such a gap).
-    const auto near = [](double a, double b) {
-      return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
-    };
+    const auto near = SameTime;  // times within rounding are one
     while (t < tout && !near(t, tout)) {
       while (next_break < breakpoints.size() &&
              (breakpoints[next_break] <= t || near(breakpoints[next_break], t)))

@@ -197,23 +197,19 @@ StateSpace RealizeController(const ControllerSpec& spec, double omega) {
   return g;
 }
 
-Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omega_from,
-                                         double omega_to, const Eigen::VectorXd& x, double e) {
-  const std::vector<ControllerBlock> from = ControllerChain(spec, omega_from);
-  const std::vector<ControllerBlock> to = ControllerChain(spec, omega_to);
+Eigen::VectorXd CarryChainStates(const std::vector<ControllerBlock>& from,
+                                 const std::vector<ControllerBlock>& to, const Eigen::VectorXd& x,
+                                 double e, bool discrete) {
   std::map<std::string, Eigen::VectorXd> kept;  // the old states by block
   Eigen::Index at = 0;
   for (const ControllerBlock& b : from) {
     const Eigen::Index k = b.system.states();
-    if (at + k > x.size())
-      throw std::invalid_argument(fmt::format("the controller has {} states at {} rad/s, got {}",
-                                              at + k, omega_from, x.size()));
-    kept[b.label] = x.segment(at, k);
+    if (at + k <= x.size()) kept[b.label] = x.segment(at, k);
     at += k;
   }
   if (at != x.size())
     throw std::invalid_argument(
-        fmt::format("the controller has {} states at {} rad/s, got {}", at, omega_from, x.size()));
+        fmt::format("the controller has {} states before the switch, got {}", at, x.size()));
   Eigen::Index states = 0;
   for (const ControllerBlock& b : to) states += b.system.states();
   Eigen::VectorXd out(states);
@@ -222,20 +218,28 @@ Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omeg
   for (const ControllerBlock& b : to) {
     const StateSpace& g = b.system;
     const Eigen::Index k = g.states();
-    Eigen::VectorXd xb;
+    Eigen::VectorXd xb = Eigen::VectorXd::Zero(k);
     if (auto it = kept.find(b.label); it != kept.end() && it->second.size() == k) {
       xb = it->second;
     } else if (k > 0) {
-      // Switched on: its equilibrium for the constant input v.
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(g.A);
-      xb =
-          lu.isInvertible() ? Eigen::VectorXd(-lu.solve(g.B.col(0) * v)) : Eigen::VectorXd::Zero(k);
+      // Switched on: its equilibrium for the constant input v, (E - A) x = B v
+      // with E = 0 (continuous, x' = 0) or I (discrete, x[k+1] = x[k]).
+      Eigen::MatrixXd m = -g.A;
+      if (discrete) m.diagonal().array() += 1.0;
+      const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+      if (lu.isInvertible()) xb = lu.solve(g.B.col(0) * v);
     }
     if (k > 0) out.segment(at, k) = xb;
     v = (k > 0 ? g.C.row(0).dot(xb) : 0.0) + g.D(0, 0) * v;
     at += k;
   }
   return out;
+}
+
+Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omega_from,
+                                         double omega_to, const Eigen::VectorXd& x, double e) {
+  return CarryChainStates(ControllerChain(spec, omega_from), ControllerChain(spec, omega_to), x, e,
+                          false);
 }
 
 Complex ControllerTf(const ControllerSpec& spec, double omega, Complex s) {

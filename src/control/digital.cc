@@ -171,91 +171,43 @@ DiscreteStateSpace Tustin(const StateSpace& g, double T, double prewarp_w) {
   return d;
 }
 
-DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega) {
+namespace {
+
+// The digital chain as its blocks in series order, each discretised (the
+// matrices of Ad, Bd, Cd, Dd in a StateSpace): the P + I + D sum with the
+// sign e = -y first ("pid"), then the series blocks by name.
+std::vector<ControllerBlock> DiscreteChain(const ControllerSpec& spec, double omega) {
   CheckDigitalChain(spec);
   const double T = spec.digital.SamplePeriod();
-  std::optional<DiscreteStateSpace> pid;
-  std::vector<DiscreteStateSpace> series;
+  std::optional<StateSpace> pid;
+  std::vector<ControllerBlock> chain(1);
   for (const Block& b : Chain(spec, omega)) {
-    DiscreteStateSpace g = Tustin(b.realize(), T, PrewarpAt(spec.digital, b.w_char));
+    StateSpace g = AsContinuous(Tustin(b.realize(), T, PrewarpAt(spec.digital, b.w_char)));
     if (!b.pid)
-      series.push_back(std::move(g));
+      chain.push_back({b.name, std::move(g)});
     else
       pid = pid ? Parallel(*pid, g) : std::move(g);
   }
-  DiscreteStateSpace chain = std::move(*pid);  // CheckController: at least one of P, I, D
-  chain.C = -chain.C;
-  chain.D = -chain.D;
-  for (const DiscreteStateSpace& g : series) chain = Series(chain, g);
+  pid->C = -pid->C;  // CheckController: at least one of P, I, D
+  pid->D = -pid->D;
+  chain.front() = {"pid", std::move(*pid)};
   return chain;
+}
+
+}  // namespace
+
+DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega) {
+  const std::vector<ControllerBlock> chain = DiscreteChain(spec, omega);
+  StateSpace g = chain.front().system;
+  for (size_t k = 1; k < chain.size(); ++k) g = Series(g, chain[k].system);
+  return WithPeriod(std::move(g), spec.digital.SamplePeriod());
 }
 
 Eigen::VectorXd TransferDiscreteControllerStates(const ControllerSpec& spec, double omega_from,
                                                  double omega_to, const Eigen::VectorXd& x,
                                                  double e) {
-  CheckDigitalChain(spec);
-  const double T = spec.digital.SamplePeriod();
-  // The chain as DiscretizeController builds it: the P + I + D sum (with
-  // the sign e = -y) first, then each series block, states in that order.
-  struct Part {
-    std::string name;
-    DiscreteStateSpace g;
-  };
-  const auto parts = [&](double omega) {
-    std::vector<Part> out;
-    std::optional<DiscreteStateSpace> pid;
-    for (const Block& b : Chain(spec, omega)) {
-      DiscreteStateSpace g = Tustin(b.realize(), T, PrewarpAt(spec.digital, b.w_char));
-      if (b.pid)
-        pid = pid ? Parallel(*pid, g) : std::move(g);
-      else
-        out.push_back({b.name, std::move(g)});
-    }
-    pid->C = -pid->C;
-    pid->D = -pid->D;
-    out.insert(out.begin(), Part{"pid", std::move(*pid)});
-    return out;
-  };
-  const std::vector<Part> from = parts(omega_from), to = parts(omega_to);
-  std::vector<std::pair<std::string, Eigen::VectorXd>> kept;
-  Eigen::Index at = 0;
-  for (const Part& p : from) {
-    const Eigen::Index k = p.g.states();
-    if (at + k > x.size()) break;
-    kept.emplace_back(p.name, x.segment(at, k));
-    at += k;
-  }
-  Eigen::Index total = 0;
-  for (const Part& p : from) total += p.g.states();
-  if (total != x.size())
-    throw std::invalid_argument(fmt::format(
-        "the digital controller has {} states at {} rad/s, got {}", total, omega_from, x.size()));
-  total = 0;
-  for (const Part& p : to) total += p.g.states();
-  Eigen::VectorXd out(total);
-  at = 0;
-  double v = e;  // the sample entering the block
-  for (const Part& p : to) {
-    const DiscreteStateSpace& g = p.g;
-    const Eigen::Index k = g.states();
-    Eigen::VectorXd xb = Eigen::VectorXd::Zero(k);
-    bool found = false;
-    for (const auto& [name, xs] : kept)
-      if (name == p.name && xs.size() == k) {
-        xb = xs;
-        found = true;
-      }
-    if (!found && k > 0) {
-      // Switched on: its equilibrium for the constant input v, x = A x + B v.
-      const Eigen::MatrixXd m = Eigen::MatrixXd::Identity(k, k) - g.A;
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
-      if (lu.isInvertible()) xb = lu.solve(g.B.col(0) * v);
-    }
-    if (k > 0) out.segment(at, k) = xb;
-    v = (k > 0 ? g.C.row(0).dot(xb) : 0.0) + g.D(0, 0) * v;
-    at += k;
-  }
-  return out;
+  return CarryChainStates(DiscreteChain(spec, omega_from), DiscreteChain(spec, omega_to), x, e,
+                          true);
 }
 
 Complex DiscreteControllerTf(const ControllerSpec& spec, double omega, Complex z) {

@@ -6,6 +6,7 @@
 // the ring of the low peaks has died out, and across the first notch
 // schedule switch (6000 rpm) it follows the new steady state. Tolerances:
 // the header's measured figures, each with a margin.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,14 +33,24 @@ int Col(const std::vector<std::string>& header, const std::string& name) {
   return 0;
 }
 
+// A piece of the study's run-up, from `from` to `to` rpm at its 1000 rpm/s,
+// beside the steady-state response at `points` speeds over the same range.
+::ambsynth::testing::CliResult RunPiece(const std::string& out, double from, double to,
+                                        int points) {
+  return RunCli(fmt::format(
+      "run {} --out {} --set 'analyses.time_simulation.speed.from={} rpm' --set "
+      "'analyses.time_simulation.speed.to={} rpm' --set 'analyses.time_simulation.duration={} s' "
+      "--set 'analyses.harmonic_response.speeds.from={} rpm' --set "
+      "'analyses.harmonic_response.speeds.to={} rpm' --set "
+      "analyses.harmonic_response.speeds.points={}",
+      SourcePath("studies/flywheel_runup.yaml"), out, from, to, (to - from) / 1000.0, from, to,
+      points));
+}
+
 TEST(FlywheelRunUp, OrbitFollowsTheSteadyStateImbalanceResponse) {
   TempDir dir;
   const std::string out = dir.File("runup");
-  const auto r = RunCli("run " + SourcePath("studies/flywheel_runup.yaml") + " --out " + out +
-                        " --set 'analyses.time_simulation.speed.to=5800 rpm'"
-                        " --set 'analyses.time_simulation.duration=5.7 s'"
-                        " --set 'analyses.harmonic_response.speeds.to=5800 rpm'"
-                        " --set analyses.harmonic_response.speeds.points=115");
+  const auto r = RunPiece(out, 100.0, 5800.0, 115);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto ts = ReadCsvCells(out + "/timeseries.csv");
   const auto hr = ReadCsvCells(out + "/harmonic_response.csv");
@@ -78,13 +89,7 @@ TEST(FlywheelRunUp, OrbitFollowsTheSteadyStateImbalanceResponse) {
 TEST(FlywheelRunUp, OrbitFollowsTheSteadyStateAcrossANotchSwitch) {
   TempDir dir;
   const std::string out = dir.File("switch");
-  const auto r = RunCli("run " + SourcePath("studies/flywheel_runup.yaml") + " --out " + out +
-                        " --set 'analyses.time_simulation.speed.from=4500 rpm'"
-                        " --set 'analyses.time_simulation.speed.to=7500 rpm'"
-                        " --set 'analyses.time_simulation.duration=3 s'"
-                        " --set 'analyses.harmonic_response.speeds.from=4500 rpm'"
-                        " --set 'analyses.harmonic_response.speeds.to=7500 rpm'"
-                        " --set analyses.harmonic_response.speeds.points=61");
+  const auto r = RunPiece(out, 4500.0, 7500.0, 61);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json sum = nlohmann::json::parse(ReadText(out + "/summary.json"));
   const auto& sw = sum["time_simulation"]["notch_switches"];

@@ -538,6 +538,22 @@ TEST(TimeSimulationModule, SlowRunUpConvergesToTheSteadyStateResponse) {
   EXPECT_LT(slow.peak_rpm - slow.steady_peak_rpm, fast.peak_rpm - fast.steady_peak_rpm);
 }
 
+// Every one of the listed outputs stays at its value at `t0` (the static
+// equilibrium under the load) to `tol` of that value from `t0` to the end.
+void ExpectAtRestFrom(const TimeSimulationOutput& r, double t0, double tol) {
+  size_t at = 0;
+  while (r.time[at] < t0 - 1e-12) ++at;
+  for (const char* name : {"disp.right.y", "command.left.y", "node15.y"}) {
+    const int c = Column(r, name);
+    const double ref = r.values(static_cast<Eigen::Index>(at), c);
+    ASSERT_GT(std::abs(ref), 0.0) << name;
+    double dev = 0.0;
+    for (size_t k = at; k < r.time.size(); ++k)
+      dev = std::max(dev, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref));
+    EXPECT_LT(dev / std::abs(ref), tol) << name << ": static value " << ref;
+  }
+}
+
 // A speed table across notch schedule switches
 // (tests/analyses/data/time_switch.yaml: n2500 on at 3000 rpm, n2000 off at
 // 4000 rpm, on a shaft that does not spin, so that the structure does not
@@ -565,17 +581,7 @@ TEST(TimeSimulationModule, NotchSwitchesCarryTheLoopAcrossTheSchedule) {
   EXPECT_NEAR(r.switches[1].time, 0.5 + 0.005 / 1.5, 1e-12);
   EXPECT_EQ(r.switches[1].what, "off: n2000");
   EXPECT_EQ(r.switches[1].states_after, r.switches[1].states_before - 4 * 2);
-  size_t at = 0;
-  while (r.time[at] < 0.4 - 1e-12) ++at;
-  for (const char* name : {"disp.right.y", "command.left.y", "node15.y"}) {
-    const int c = Column(r, name);
-    const double ref = r.values(static_cast<Eigen::Index>(at), c);
-    ASSERT_GT(std::abs(ref), 0.0) << name;
-    double dev = 0.0;
-    for (size_t k = at; k < r.time.size(); ++k)
-      dev = std::max(dev, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref));
-    EXPECT_LT(dev / std::abs(ref), 1e-6) << name << ": static value " << ref;
-  }
+  ExpectAtRestFrom(r, 0.4, 1e-6);
   // The summary records the switches.
   TempDir dir;
   const std::string out = dir.path() + "/run";
@@ -604,17 +610,7 @@ TEST(TimeSimulationModule, SampledControllersCarryTheLoopAcrossTheSchedule) {
   const TimeSimulationOutput& r = Output(res);
   ASSERT_EQ(r.switches.size(), 2u);
   EXPECT_GT(r.samples_taken, 5000);
-  size_t at = 0;
-  while (r.time[at] < 0.4 - 1e-12) ++at;
-  for (const char* name : {"disp.right.y", "command.left.y", "node15.y"}) {
-    const int c = Column(r, name);
-    const double ref = r.values(static_cast<Eigen::Index>(at), c);
-    ASSERT_GT(std::abs(ref), 0.0) << name;
-    double dev = 0.0;
-    for (size_t k = at; k < r.time.size(); ++k)
-      dev = std::max(dev, std::abs(r.values(static_cast<Eigen::Index>(k), c) - ref));
-    EXPECT_LT(dev / std::abs(ref), 1e-6) << name << ": static value " << ref;
-  }
+  ExpectAtRestFrom(r, 0.4, 1e-6);
 }
 
 // After the switches the loop is the one the linear analyses take at that

@@ -23,6 +23,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -66,6 +68,13 @@ struct TimeIntegrationStats {
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0,
        restarts = 0, roots = 0;
 };
+
+/// Whether two times are one to the integrator: within 1e-13 relative (an
+/// output time k h and a breakpoint written as the same decimal differ in the
+/// last bits, and CVODE cannot step across such a gap).
+inline bool SameTime(double a, double b) {
+  return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
+}
 
 /// Integrates from (t0, x0) and calls `observe(t, x)` at t0 and at each of
 /// `output_times` (ascending, > t0). `breakpoints`: times of discontinuities

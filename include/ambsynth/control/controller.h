@@ -124,6 +124,17 @@ std::vector<ControllerBlock> ControllerChain(const ControllerSpec& spec, double 
 Eigen::VectorXd TransferControllerStates(const ControllerSpec& spec, double omega_from,
                                          double omega_to, const Eigen::VectorXd& x, double e);
 
+/// The mechanism of TransferControllerStates and its digital counterpart
+/// (control/digital.h TransferDiscreteControllerStates): the states of the
+/// series chain `to` from those of `from` (`x`, in block order) and the
+/// chain's input `e`; blocks matched by label keep their states, a new one
+/// starts at its equilibrium for its input held constant (continuous: A x +
+/// B v = 0; `discrete`: x = A x + B v). Throws std::invalid_argument when `x`
+/// does not have the state count of `from`.
+Eigen::VectorXd CarryChainStates(const std::vector<ControllerBlock>& from,
+                                 const std::vector<ControllerBlock>& to, const Eigen::VectorXd& x,
+                                 double e, bool discrete);
+
 /// The chain realised at spin speed `omega`: input = sensor voltage y (V),
 /// output = amplifier command u (V), including the sign e = -y.
 /// Throws std::invalid_argument("field: why") for invalid parameters. For a digital spec this is

@@ -1345,9 +1345,6 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
       if (d > 0) breaks.push_back(d);
     res.sample_rate_hz = 1.0 / Ts;
   }
-  const auto near_time = [](double a, double b) {
-    return std::abs(a - b) <= 1e-13 * std::max(1.0, std::abs(b));
-  };
   const auto hold = [&](int j, double t, double v) {  // the DAC's update
     held[j] = v;
     if (!o.current_saturation) return;
@@ -1367,12 +1364,12 @@ std::unique_ptr<AnalysisOutput> TimeSimulationModule::Run(const AnalysisOptions&
   const auto sample = [&](double t, const Eigen::VectorXd& x) {
     for (int j = 0; j < na; ++j)
       while (!pending[j].empty() &&
-             (pending[j].front().first <= t || near_time(pending[j].front().first, t))) {
+             (pending[j].front().first <= t || SameTime(pending[j].front().first, t))) {
         hold(j, pending[j].front().first, pending[j].front().second);
         pending[j].pop_front();
       }
     const double tk = static_cast<double>(next_sample) * Ts;
-    if (!(near_time(t, tk) || t > tk)) return;
+    if (!(SameTime(t, tk) || t > tk)) return;
     ++next_sample;
     ++res.samples_taken;
     input_at(t);
