@@ -1,26 +1,39 @@
 # The seed's "automated, root-locus-like, computer search" (sec. 4.2, L543-551):
 # closed-loop stability of the flagship (studies/flywheel_baseline.yaml: its
-# model, its digital controller and notches) over a grid of the proportional
-# and derivative gains, at three speeds (0, 10,000, 20,000 rpm), the verdict
-# over every retained mode of the sampled-data loop.
+# model, its digital controller and notches) over the seed's whole gain range,
+# Kp 0-80 x Kd 0-0.05 s on an 81 x 51 grid, at six speeds (0-20,000 rpm):
+# 24,786 verdicts, each over every retained mode of the exact sampled-data
+# loop, at the retained level and the finer check level.
 #
-# Run (about 2 min on 2 cores at the default resolution, 9 x 11 = 99 candidates
-# over Kp 0-16 x Kd 0-0.005 s):
+# Run (the seed's whole search; measured 19.5-21 s wall on an idle 2-core
+# machine, 38-40 s CPU, 2026-12-22):
 #   ambsynth run studies/flywheel_rootlocus.yaml --out /tmp/rootlocus --jobs 2
-# The seed's whole ranges, Kp 0-80 x Kd 0-0.05 s (slow: about 0.4 s per speed
-# and candidate):
-#   --set sweep.variables.kp.to=80 --set sweep.variables.kd.to=0.05 (and points)
-# More speeds: --set analyses.closed_loop.speeds.points=11
+# which is the same as the issue's
+#   --set sweep.variables.kp.points=81 --set sweep.variables.kd.points=51
+#   --set analyses.closed_loop.speeds.points=6
 # A killed run continues with --resume (same --out).
 #
-# What to expect (the run of 2026-12-15): stability_map.csv (kp,kd,speed_rpm,
-# spectral_abscissa_per_s,min_damping_ratio,stable) and evaluations.csv with the
-# stability metrics per candidate. Stable at all three speeds for Kp 4-16 with
-# Kd 0.0005-0.0045 s (at Kp 4-6 also with Kd = 0, the leads giving the phase);
-# Kp = 0 cannot hold the rotor against the bearings' negative stiffness (8
-# unstable modes), Kp = 2 not against the motor's (one real pole); Kd = 0 at
-# Kp >= 8 leaves the rigid-body modes without phase, and Kd = 0.005 s at Kp >= 14
-# destabilises the rotor's bending modes. The seed found Kp 5-15 and Kd
+# How it is that fast: `verdict: count`. Each candidate's verdict is the
+# certified count of unstable closed-loop roots by the argument principle on
+# the return difference against a base design at the same speed (analysis/
+# stability_count.h): one eigen-decomposition per speed and level, then about
+# 150-700 evaluations of a 4 x 4 determinant per candidate instead of an
+# eigen-solve; a count whose evidence is not conclusive falls back to the
+# eigenvalues of the same loop (none did in this scan). The modal basis then
+# uses the bearings' Ks as its nominal stiffness, so every candidate shares the
+# per-speed plant. There are no eigenvalues: stability_map.csv leaves
+# spectral_abscissa_per_s and min_damping_ratio empty, and unstable_modes_max
+# is the count of unstable roots. For damping figures run a candidate alone
+# (`--single`, or the study with verdict: eigen); a one-variable sweep writes
+# the root locus (root_locus.csv) from eigenvalues.
+#
+# What to expect (the run of 2026-12-22): stable at all six speeds for 138 of
+# the 4131 gain pairs, Kp 3-24: Kd 0-0.009 s at Kp 3-4, narrowing to
+# 0.001-0.008 s at Kp 7-10, 0.001-0.005 s at Kp 17-19 and 0.002-0.003 s at Kp
+# 23-24 (and Kp 2 at Kd 0.009 s only). Kp = 0 cannot hold the rotor against the
+# bearings' negative stiffness; Kd = 0 at Kp >= 7 leaves the rigid-body modes
+# without phase; above the band large Kd destabilises the rotor's bending
+# modes, and Kp above 24 is unstable at every Kd. The seed found Kp 5-15 and Kd
 # 0.0001-0.001 (its gains in its own units). For a true root locus sweep one
 # variable: root_locus.csv (tests/engine/rootlocus_test.cc does).
 study:
@@ -43,9 +56,9 @@ controllers:  # the flagship's (flywheel_baseline.yaml), Kp and Kd swept
       - {name: f10500, centre: 10500 rad/s, q: 10}
       - {name: f2900, centre: 2.9 kHz, q: 2}
 analyses:
-  closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 3}}
+  closed_loop: {speeds: {from: 0 rpm, to: 20000 rpm, points: 6}, verdict: count}
 sweep:
   method: grid
   variables:
-    - {name: kp, path: controllers.0.kp, from: 0, to: 16, points: 9}
-    - {name: kd, path: controllers.0.kd, from: 0, to: 0.005, points: 11}
+    - {name: kp, path: controllers.0.kp, from: 0, to: 80, points: 81}
+    - {name: kd, path: controllers.0.kd, from: 0, to: 0.05, points: 51}

@@ -22,7 +22,8 @@ target_compile_definitions(ambsynth_testutil PUBLIC
 # The test files of the slow and codesign tiers, per layer:
 set(AMBSYNTH_SLOW_TESTS
     analysis/flywheel_baseline_test.cc analysis/flywheel137_test.cc analysis/analytic_test.cc
-    analysis/seed_models_test.cc analyses/flywheel_step_load_test.cc
+    analysis/seed_models_test.cc analysis/stability_count_flywheel_test.cc
+    analyses/flywheel_step_load_test.cc
     analyses/flywheel_runup_test.cc
     study/export_test.cc
     report/report_test.cc

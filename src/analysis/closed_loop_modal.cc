@@ -91,6 +91,15 @@ StabilityOverSpeed SummariseStability(const std::vector<double>& speeds,
     v.spectral_abscissa_max = v.min_damping_ratio = v.max_stable_freq_hz = 0.0;
     v.worst_damping_ratio = 0.0;
   }
+  // Counted verdicts (analysis/stability_count.h) have no eigenvalues: their
+  // NaN metrics stay NaN over the speeds rather than vanish in the extremes.
+  for (const StabilityMetrics& s : per_speed)
+    if (std::isnan(s.spectral_abscissa)) {
+      v.spectral_abscissa_max = v.min_damping_ratio = v.max_stable_freq_hz =
+          std::numeric_limits<double>::quiet_NaN();
+      v.worst_damping_ratio = v.worst_freq_hz = v.worst_real =
+          std::numeric_limits<double>::quiet_NaN();
+    }
   return v;
 }
 
@@ -348,7 +357,7 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
   for (int k = 0; k < m; ++k)
     out.states.push_back({fmt::format("eta_rate{}", k), "m*kg^0.5/s", "structure"});
   for (const auto& w : loop.w_states) out.states.push_back(w);
-  std::vector<int> inj(naxes), ctrl(naxes), cmd;
+  std::vector<int> inj(naxes), ctrl(naxes);
   for (int j = 0; j < naxes; ++j) {
     const std::string& bearing = def_.bearings[j / 2].name;
     inj[j] = SignalIndex(loop.inputs, signal_name::Inject(bearing, j % 2));
@@ -370,15 +379,47 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
     }
     return out;
   }
-  // Sampled data: the plant sampled with its hold and delays, the discrete
-  // controllers, one sample period for all (study layer checks).
-  const double T = def_.controllers[0].digital.SamplePeriod();
-  out.T = T;
+  // Sampled data: the plant sampled with its hold and delays, closed by the
+  // discrete controllers.
+  const LoopPlant plant = SampledPlant(loop, Ap, B, C, D, m);
+  std::vector<StateSpace> chains(naxes);
+  for (int j = 0; j < naxes; ++j) {
+    const DiscreteStateSpace c = DiscretizeController(def_.controllers[j], loop.omega);
+    chains[j] = StateSpace{c.A, c.B, c.C, c.D};
+  }
+  out.T = plant.T;
   out.Ap = Ap;
+  for (size_t i = np; i < plant.states.size(); ++i) out.states.push_back(plant.states[i]);
+  for (int j = 0; j < naxes; ++j)
+    for (int i = 0; i < chains[j].states(); ++i)
+      out.states.push_back(
+          {fmt::format("{}.controller.{}", axis[j], i), "V", axis[j] + ".controller"});
+  CloseAtControllers(plant, chains, &out.A, &out.B);
+  const int n = static_cast<int>(out.A.rows());
+  out.full_states += n - np;  // the plant's, plus the delay lines and the controllers
+  out.C = Eigen::MatrixXd::Zero(naxes, n);
+  out.C.leftCols(plant.C.cols()) = plant.C;
+  out.D = Eigen::MatrixXd::Identity(naxes, naxes);
+  return out;
+}
+
+LoopPlant ClosedLoopModalSolver::SampledPlant(const ClosedLoopBlocks& loop,
+                                              const Eigen::MatrixXd& Ap, const Eigen::MatrixXd& B,
+                                              const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
+                                              int m) const {
+  const int naxes = 2 * static_cast<int>(def_.bearings.size());
+  const int np = static_cast<int>(Ap.rows());
+  std::vector<std::string> axis(naxes);
+  for (int j = 0; j < naxes; ++j) axis[j] = signal_name::Axis(def_.bearings[j / 2].name, j % 2);
+  std::vector<int> ctrl(naxes), cmd(naxes);
+  for (int j = 0; j < naxes; ++j) {
+    const std::string& bearing = def_.bearings[j / 2].name;
+    ctrl[j] = SignalIndex(loop.outputs, signal_name::CtrlIn(bearing, j % 2));
+    cmd[j] = SignalIndex(loop.inputs, signal_name::CommandIn(bearing, j % 2));
+  }
+  const double T = def_.controllers[0].digital.SamplePeriod();
   Eigen::MatrixXd Bu(np, naxes), Ce(naxes, np);
   for (int j = 0; j < naxes; ++j) {
-    cmd.push_back(
-        SignalIndex(loop.inputs, signal_name::CommandIn(def_.bearings[j / 2].name, j % 2)));
     Bu.col(j) = B.col(cmd[j]);
     Ce.row(j) = C.row(ctrl[j]);
     for (int i = 0; i < naxes; ++i)
@@ -389,9 +430,8 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
           "digital: every axis needs the same digital sample rate for the sampled-data analysis");
   }
   struct Axis {
-    DiscreteStateSpace c;
     Eigen::VectorXd g0, g1;
-    int d = 0, lines = 0, v0 = 0, xc0 = 0;
+    int d = 0, lines = 0, v0 = 0;
   };
   std::vector<Axis> ax(naxes);
   std::vector<bool> done(naxes, false);
@@ -424,55 +464,113 @@ AnalysedLoop ClosedLoopModalSolver::Build(const ClosedLoopBlocks& loop, int m) c
     ax[j].v0 = n;
     n += ax[j].lines;
   }
-  for (int j = 0; j < naxes; ++j) {
-    ax[j].c = DiscretizeController(def_.controllers[j], loop.omega);
-    ax[j].xc0 = n;
-    n += ax[j].c.states();
-  }
+  LoopPlant p;
+  p.T = T;
+  p.structural_modes = m;
+  p.states.resize(np, {"plant", "", "structure"});
   for (int j = 0; j < naxes; ++j)
     for (int i = 0; i < ax[j].lines; ++i)
-      out.states.push_back({fmt::format("{}.delay.{}", axis[j], i + 1), "V", axis[j] + ".delay"});
-  for (int j = 0; j < naxes; ++j)
-    for (int i = 0; i < ax[j].c.states(); ++i)
-      out.states.push_back(
-          {fmt::format("{}.controller.{}", axis[j], i), "V", axis[j] + ".controller"});
-  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
-  Eigen::MatrixXd Bi = Eigen::MatrixXd::Zero(n, naxes);
-  F.topLeftCorner(np, np) = Phi;
+      p.states.push_back({fmt::format("{}.delay.{}", axis[j], i + 1), "V", axis[j] + ".delay"});
+  // The plant's input at k is u[k - d] (the controller now, or a delay line)
+  // and u[k - d - 1].
+  p.A = Eigen::MatrixXd::Zero(n, n);
+  p.B = Eigen::MatrixXd::Zero(n, naxes);
+  p.C = Eigen::MatrixXd::Zero(naxes, n);
+  p.A.topLeftCorner(np, np) = Phi;
+  p.C.leftCols(np) = Ce;
   for (int j = 0; j < naxes; ++j) {
     const Axis& a = ax[j];
-    const DiscreteStateSpace& c = a.c;
-    // u_j = Cd xc + Dd (Ce x + inject): a row over the states and an inject gain.
-    Eigen::RowVectorXd u = Eigen::RowVectorXd::Zero(n);
-    u.head(np) = c.D(0, 0) * Ce.row(j);
-    if (c.states() > 0) u.segment(a.xc0, c.states()) = c.C.row(0);
-    const double u_inj = c.D(0, 0);
-    // The plant's input at k: u[k - d] (the controller now, or a delay line), and u[k - d - 1].
-    if (a.d == 0) {
-      F.topRows(np) += a.g0 * u;
-      Bi.col(j).head(np) += a.g0 * u_inj;
-    } else {
-      F.block(0, a.v0 + a.d - 1, np, 1) += a.g0;
-    }
-    if (a.lines > a.d) F.block(0, a.v0 + a.d, np, 1) += a.g1;
+    if (a.d == 0)
+      p.B.col(j).head(np) = a.g0;
+    else
+      p.A.block(0, a.v0 + a.d - 1, np, 1) += a.g0;
+    if (a.lines > a.d) p.A.block(0, a.v0 + a.d, np, 1) += a.g1;
     if (a.lines > 0) {
-      F.row(a.v0) += u;
-      Bi(a.v0, j) += u_inj;
-      for (int i = 1; i < a.lines; ++i) F(a.v0 + i, a.v0 + i - 1) = 1.0;
-    }
-    if (c.states() > 0) {
-      F.block(a.xc0, 0, c.states(), np) = c.B.col(0) * Ce.row(j);
-      F.block(a.xc0, a.xc0, c.states(), c.states()) = c.A;
-      Bi.block(a.xc0, j, c.states(), 1) = c.B.col(0);
+      p.B(a.v0, j) = 1.0;
+      for (int i = 1; i < a.lines; ++i) p.A(a.v0 + i, a.v0 + i - 1) = 1.0;
     }
   }
-  out.A = F;
-  out.full_states += n - np;  // the plant's, plus the delay lines and the controllers
-  out.B = Bi;
-  out.C = Eigen::MatrixXd::Zero(naxes, n);
-  out.C.leftCols(np) = Ce;
-  out.D = Eigen::MatrixXd::Identity(naxes, naxes);
+  return p;
+}
+
+LoopPlant ClosedLoopModalSolver::Plant(double omega, int m) const {
+  if (m <= 0) m = n_;
+  m = std::min(m, n_check_);
+  const bool sampled = IsSampledData(def_.controllers) && !options_.delay_model;
+  const ClosedLoopBlocks loop =
+      AssembleClosedLoop(def_, omega, sampled ? ControllerForm::kOpen : ControllerForm::kPlant);
+  Eigen::MatrixXd B, C, D;
+  const Eigen::MatrixXd Ap = Reduce(loop, m, &B, &C, &D);
+  if (sampled) return SampledPlant(loop, Ap, B, C, D, m);
+  const int naxes = 2 * static_cast<int>(def_.bearings.size());
+  LoopPlant p;
+  p.structural_modes = m;
+  p.A = Ap;
+  p.B.resize(Ap.rows(), naxes);
+  p.C.resize(naxes, Ap.cols());
+  for (int j = 0; j < naxes; ++j) {
+    const std::string& bearing = def_.bearings[j / 2].name;
+    const int cmd = SignalIndex(loop.inputs, signal_name::CommandIn(bearing, j % 2));
+    const int ctrl = SignalIndex(loop.outputs, signal_name::CtrlIn(bearing, j % 2));
+    p.B.col(j) = B.col(cmd);
+    p.C.row(j) = C.row(ctrl);
+    for (int i = 0; i < naxes; ++i)
+      if (D(SignalIndex(loop.outputs, signal_name::CtrlIn(def_.bearings[i / 2].name, i % 2)),
+            cmd) != 0.0)
+        throw std::invalid_argument("the controller input depends directly on its output");
+  }
+  for (int k = 0; k < 2 * m; ++k) p.states.push_back({"plant", "", "structure"});
+  for (const auto& w : loop.w_states) p.states.push_back(w);
+  return p;
+}
+
+std::vector<StateSpace> ClosedLoopModalSolver::Controllers(
+    const std::vector<ControllerSpec>& controllers, double omega) const {
+  const bool sampled = IsSampledData(controllers) && !options_.delay_model;
+  std::vector<StateSpace> out;
+  for (const ControllerSpec& c : controllers) {
+    if (sampled) {
+      const DiscreteStateSpace d = DiscretizeController(c, omega);
+      out.push_back({d.A, d.B, d.C, d.D});
+    } else {
+      out.push_back(RealizeController(DelayModelController(c), omega));
+    }
+  }
   return out;
+}
+
+void CloseAtControllers(const LoopPlant& p, const std::vector<StateSpace>& k, Eigen::MatrixXd* A,
+                        Eigen::MatrixXd* B_inject) {
+  const int np = static_cast<int>(p.A.rows()), naxes = static_cast<int>(k.size());
+  if (p.B.cols() != naxes || p.C.rows() != naxes)
+    throw std::invalid_argument("CloseAtControllers: one controller per plant input is required");
+  int n = np;
+  std::vector<int> x0(naxes);
+  for (int j = 0; j < naxes; ++j) {
+    x0[j] = n;
+    n += k[j].states();
+  }
+  A->setZero(n, n);
+  B_inject->setZero(n, naxes);
+  A->topLeftCorner(np, np) = p.A;
+  for (int j = 0; j < naxes; ++j) {
+    const StateSpace& c = k[j];
+    const int nc = c.states();
+    // u_j = Cc xc + Dc (e_j + inject_j), e_j = C_j x.
+    Eigen::RowVectorXd u = Eigen::RowVectorXd::Zero(n);
+    u.head(np) = c.D(0, 0) * p.C.row(j);
+    if (nc > 0) u.segment(x0[j], nc) = c.C.row(0);
+    for (int i = 0; i < np; ++i)
+      if (p.B(i, j) != 0.0) {
+        A->row(i) += p.B(i, j) * u;
+        (*B_inject)(i, j) += p.B(i, j) * c.D(0, 0);
+      }
+    if (nc > 0) {
+      A->block(x0[j], 0, nc, np) = c.B.col(0) * p.C.row(j);
+      A->block(x0[j], x0[j], nc, nc) = c.A;
+      B_inject->block(x0[j], j, nc, 1) = c.B.col(0);
+    }
+  }
 }
 
 bool ClosedLoopModalSolver::StableAt(double omega) const {

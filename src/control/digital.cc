@@ -176,7 +176,7 @@ namespace {
 // The digital chain as its blocks in series order, each discretised (the
 // matrices of Ad, Bd, Cd, Dd in a StateSpace): the P + I + D sum with the
 // sign e = -y first ("pid"), then the series blocks by name.
-std::vector<ControllerBlock> DiscreteChain(const ControllerSpec& spec, double omega) {
+std::vector<ControllerBlock> BuildDiscreteChain(const ControllerSpec& spec, double omega) {
   CheckDigitalChain(spec);
   const double T = spec.digital.SamplePeriod();
   std::optional<StateSpace> pid;
@@ -196,6 +196,10 @@ std::vector<ControllerBlock> DiscreteChain(const ControllerSpec& spec, double om
 
 }  // namespace
 
+std::vector<ControllerBlock> DiscreteChain(const ControllerSpec& spec, double omega) {
+  return BuildDiscreteChain(spec, omega);
+}
+
 DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega) {
   const std::vector<ControllerBlock> chain = DiscreteChain(spec, omega);
   StateSpace g = chain.front().system;
@@ -211,17 +215,29 @@ Eigen::VectorXd TransferDiscreteControllerStates(const ControllerSpec& spec, dou
 }
 
 Complex DiscreteControllerTf(const ControllerSpec& spec, double omega, Complex z) {
+  return DiscreteControllerTf(spec, omega, std::vector<Complex>{z}).front();
+}
+
+std::vector<Complex> DiscreteControllerTf(const ControllerSpec& spec, double omega,
+                                          const std::vector<Complex>& zs) {
   CheckDigitalChain(spec);
   const double T = spec.digital.SamplePeriod();
-  Complex pid = 0.0, series = 1.0;
-  for (const Block& b : Chain(spec, omega)) {
-    const Complex s = TustinConstant(T, PrewarpAt(spec.digital, b.w_char)) * (z - 1.0) / (z + 1.0);
-    if (b.pid)
-      pid += b.tf(s);
-    else
-      series *= b.tf(s);
+  const std::vector<Block> chain = Chain(spec, omega);
+  std::vector<Complex> out;
+  out.reserve(zs.size());
+  for (const Complex z : zs) {
+    Complex pid = 0.0, series = 1.0;
+    for (const Block& b : chain) {
+      const Complex s =
+          TustinConstant(T, PrewarpAt(spec.digital, b.w_char)) * (z - 1.0) / (z + 1.0);
+      if (b.pid)
+        pid += b.tf(s);
+      else
+        series *= b.tf(s);
+    }
+    out.push_back(-pid * series);
   }
-  return -pid * series;
+  return out;
 }
 
 Complex SampledDataFactor(const DigitalSpec& d, double w) {

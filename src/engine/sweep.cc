@@ -104,6 +104,14 @@ nlohmann::json Details(const RunResults& res, bool eigenvalues) {
     }
     d["stability"] = st;
   }
+  if (res.closed_loop_counted) {
+    // The evidence of the counted verdicts (analysis/stability_count.h).
+    nlohmann::json c = {{"counts", res.counts.counts},
+                        {"escalated", res.counts.escalated},
+                        {"points", res.counts.points}};
+    if (!res.counts.reasons.empty()) c["reasons"] = res.counts.reasons;
+    d["counted"] = c;
+  }
   if (eigenvalues && !res.closed_campbell.points.empty()) {
     nlohmann::json ev = nlohmann::json::array();
     for (const auto& p : res.closed_campbell.points) {
@@ -148,6 +156,8 @@ std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string
     st.sweep.enabled = false;
     st.optimize.enabled = false;
     st.fit.enabled = false;
+    // A one-variable sweep writes the root locus: eigenvalues, not counts.
+    st.closed_loop.evaluation = !eigenvalues;
     const RunResults res = RunAnalyses(st, cache);
     metrics = Metrics(st, res);
     nlohmann::json mj = nlohmann::json::object();

@@ -575,7 +575,7 @@ json SweepData(const std::string& dir, const json& s, std::string* table_html) {
 
 json StabilityMap(const CsvTable& t) {
   const int sc = t.Col("speed_rpm"), ac = t.Col("spectral_abscissa_per_s"),
-            zc = t.Col("min_damping_ratio");
+            zc = t.Col("min_damping_ratio"), vc = t.Col("stable");
   json d = json::object();
   if (sc <= 0) return d;
   std::vector<std::string> vars(t.header.begin(), t.header.begin() + sc);
@@ -585,7 +585,11 @@ json StabilityMap(const CsvTable& t) {
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const double x = rundir::Round(t.Num(r, 0), 10);
     const double y = nv > 1 ? rundir::Round(t.Num(r, 1), 10) : 0.0;
-    const double a = t.Num(r, ac), z = t.Num(r, zc);
+    double a = t.Num(r, ac);
+    const double z = t.Num(r, zc);
+    // A counted verdict (no eigenvalues): -1 stable, +1 unstable, so that the
+    // contour at 0 still outlines the stable region.
+    if (!std::isfinite(a) && vc >= 0) a = t.Str(r, vc) == "true" ? -1.0 : 1.0;
     xs.insert(x);
     ys.insert(y);
     auto it = worst.find({x, y});
@@ -788,7 +792,8 @@ std::string BuildRunReportHtml(const std::string& dir) {
     sections.push_back(
         {"sec-stability-map", "Stability map",
          "<p class=\"note\">Worst spectral abscissa over all speeds per candidate (colour, 1/s; "
-         "blue stable, red unstable); the black contour at 0 outlines the stable region.</p>\n" +
+         "blue stable, red unstable; counted verdicts, which have no eigenvalues: -1 stable at "
+         "every speed, +1 not); the black contour at 0 outlines the stable region.</p>\n" +
              plot("plot-stability-map")});
   }
   if (Has(dir, "bode_controller.csv")) {

@@ -76,9 +76,13 @@ void WriteSweepTables(const std::vector<StoredEvaluation>& rows,
         if (!details[i].contains("stability")) continue;
         for (const auto& s : details[i]["stability"]) {
           for (const auto& v : variables) f << SweepNumber(params[i].value(v.name, 0.0)) << ",";
-          f << SweepNumber(s[0].get<double>()) << "," << SweepNumber(s[1].get<double>()) << ","
-            << SweepNumber(s[2].get<double>()) << "," << (s[3].get<int>() ? "true" : "false")
-            << "\n";
+          // A counted verdict (analyses.closed_loop.verdict: count) has no
+          // eigenvalues: its abscissa and damping cells are empty.
+          const auto cell = [](const nlohmann::json& v) {
+            return v.is_null() ? std::string() : SweepNumber(v.get<double>());
+          };
+          f << SweepNumber(s[0].get<double>()) << "," << cell(s[1]) << "," << cell(s[2]) << ","
+            << (s[3].get<int>() ? "true" : "false") << "\n";
         }
       }
     });

@@ -100,14 +100,20 @@ std::map<std::string, double> Metrics(const Study& study, const RunResults& res)
     const ControllerSpec& c = study.controllers.front();
     const double omega = MaxClosedLoopSpeed(study);
     const double fmax = c.digital.enabled() ? std::min(1e4, 0.5 * c.digital.sample_rate_hz) : 1e4;
-    const double ref = std::abs(AxisControllerResponse(c, AmplifierSpec{}, omega, 2 * kPi * 10.0));
-    double best = 0.0, at = 0.0;
+    std::vector<double> f{10.0}, w{2 * kPi * 10.0};  // the reference, then the grid
     for (int i = 0; i <= 600; ++i) {
-      const double f = 10.0 * std::pow(fmax / 10.0, i / 600.0);
-      const double g = std::abs(AxisControllerResponse(c, AmplifierSpec{}, omega, 2 * kPi * f));
+      f.push_back(10.0 * std::pow(fmax / 10.0, i / 600.0));
+      w.push_back(2 * kPi * f.back());
+    }
+    const std::vector<std::complex<double>> k =
+        AxisControllerResponses(c, AmplifierSpec{}, omega, w);
+    const double ref = std::abs(k[0]);
+    double best = 0.0, at = 0.0;
+    for (size_t i = 1; i < k.size(); ++i) {
+      const double g = std::abs(k[i]);
       if (g > best) {
         best = g;
-        at = f;
+        at = f[i];
       }
     }
     if (ref > 0) m["controller.gain_peak_ratio"] = best / ref;

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ambsynth/control/digital.h"
 #include "ambsynth/core/units.h"
+#include "ambsynth/linalg/dense_eigen.h"
 
 namespace ambsynth {
 
@@ -30,6 +33,14 @@ template <class T>
 std::shared_ptr<const T> AnalysisCache::Get(Lru<T>* lru, const std::string& key,
                                             const std::function<T()>& make, int* hits,
                                             int* misses) {
+  return GetShared<T>(
+      lru, key, [&make] { return std::make_shared<const T>(make()); }, hits, misses, capacity_);
+}
+
+template <class T>
+std::shared_ptr<const T> AnalysisCache::GetShared(
+    Lru<T>* lru, const std::string& key, const std::function<std::shared_ptr<const T>()>& make,
+    int* hits, int* misses, size_t capacity) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto& e = lru->entries;
@@ -45,7 +56,7 @@ std::shared_ptr<const T> AnalysisCache::Get(Lru<T>* lru, const std::string& key,
   }
   // Built outside the lock (two threads may build the same entry once each;
   // both results are equal, the second insert replaces the first).
-  auto value = std::make_shared<const T>(make());
+  auto value = make();
   std::lock_guard<std::mutex> lock(mutex_);
   auto& e = lru->entries;
   for (size_t i = 0; i < e.size(); ++i)
@@ -54,7 +65,7 @@ std::shared_ptr<const T> AnalysisCache::Get(Lru<T>* lru, const std::string& key,
       break;
     }
   e.emplace_back(key, value);
-  while (e.size() > capacity_) e.erase(e.begin());
+  while (e.size() > capacity) e.erase(e.begin());
   return value;
 }
 
@@ -66,6 +77,17 @@ std::shared_ptr<const RotorModel> AnalysisCache::GetModel(const std::string& key
 std::shared_ptr<const AnalysisCache::Structure> AnalysisCache::GetStructure(
     const std::string& key, const std::function<Structure()>& make) {
   return Get(&structures_, key, make, &stats_.structure_hits, &stats_.structure_misses);
+}
+
+std::shared_ptr<const StabilityCounter> AnalysisCache::GetCounter(
+    const std::string& key, const std::function<std::shared_ptr<const StabilityCounter>()>& make) {
+  return GetShared(&counters_, key, make, &stats_.counter_hits, &stats_.counter_misses,
+                   std::max<size_t>(capacity_, kCounterCapacity));
+}
+
+bool AnalysisCache::SeenBefore(const std::string& key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !seen_.insert(key).second;
 }
 
 std::shared_ptr<const ClosedLoopBasis> AnalysisCache::GetBasis(
@@ -121,6 +143,35 @@ CacheKey ClosedLoopBasisKey(const CacheKey& structure, const std::vector<SpringS
   for (const auto& sp : nominal) k.Add("nominal", sp);
   k.Add("modes", options.modes).Add("check_modes", options.check_modes);
   k.Add("shift", options.shift).Add("band_hz", band_hz);
+  return k;
+}
+
+CacheKey LoopPlantKey(const CacheKey& basis, const ClosedLoopDefinition& def, bool sampled,
+                      double omega, int modes) {
+  CacheKey k;
+  k.Add("basis", basis.text()).Add("sampled", sampled ? 1 : 0).Add("omega", omega);
+  k.Add("modes", modes);
+  for (size_t b = 0; b < def.bearings.size(); ++b) {
+    const BearingSpec& bs = def.bearings[b];
+    const Actuator act(bs.actuator);
+    const Amplifier amp(bs.amplifier, act.Resistance(), act.Inductance());
+    k.Add("rotor_node", bs.rotor_node).Add("stator_node", bs.stator_node);
+    k.Add("frame_angle", bs.frame_angle).Add("Ki", act.Ki()).Add("Ks", act.Ks());
+    k.Add("R", act.Resistance()).Add("L", act.Inductance()).Add("Kb", act.BackEmfCoefficient());
+    k.Add("eddy", bs.actuator.eddy_current_corner);
+    k.Add("amp_loop_gain", amp.LoopGain()).Add("amp_gain", amp.gain());
+    k.Add("amp_delay", bs.amplifier.delay).Add("amp_delay_order", bs.amplifier.delay_order);
+    for (const SensorSpec* sn : {&bs.sensor_x, &bs.sensor_y}) {
+      k.Add("sensor_gain", sn->gain).Add("sensor_bandwidth", sn->bandwidth_hz);
+      k.Add("sensor_node", sn->node).Add("sensor_reference", sn->reference_node);
+      k.Add("sensor_angle", sn->angle);
+    }
+  }
+  for (const ControllerSpec& c : def.controllers) {
+    const DigitalSpec& d = c.digital;
+    k.Add("sample_rate", d.sample_rate_hz).Add("computation_delay", d.computation_delay);
+    k.Add("anti_alias", d.anti_alias_hz).Add("anti_alias_order", d.anti_alias_order);
+  }
   return k;
 }
 
@@ -199,8 +250,11 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
     sp.node_j = bs.stator_node;
     for (int a = 0; a < 2; ++a) {
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
+      // verdict: count: Ks, so that the basis does not depend on the controllers.
       const double k =
-          act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
+          study.closed_loop.count
+              ? -1.0
+              : act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
       sp.k(a, a) = k > 0 ? k : act.Ks();
     }
     nominal.push_back(sp);
@@ -244,6 +298,16 @@ bool HasStaticLoad(const Study& study) {
 
 void ClosedLoopVerdictWarnings(const RunResults& res, std::vector<std::string>* warnings) {
   const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+  if (res.closed_loop_counted) {
+    if (!v.stable)
+      warnings->push_back(fmt::format(
+          "closed loop (counted verdict): UNSTABLE at {} of {} speeds ({:.0f}-{:.0f} rpm), up to "
+          "{} unstable root(s){}",
+          v.unstable_speeds, res.stability.size(), RadPerSecToRpm(v.first_unstable_speed),
+          RadPerSecToRpm(v.last_unstable_speed), v.unstable_modes_max,
+          v.unconverged_speeds > 0 ? "; the verdict changes with the number of modes" : ""));
+    return;
+  }
   if (!v.stable && v.unstable_speeds > 0)
     warnings->push_back(fmt::format(
         "closed loop: UNSTABLE at {} of {} speeds ({:.0f}-{:.0f} rpm); worst mode {:.1f} Hz ({}), "
@@ -336,6 +400,72 @@ void RefusedModesWarning(const char* analysis, const std::vector<ModalResult>& r
       analysis, count, worst->freq_hz, worst->damping_ratio, RadPerSecToRpm(at),
       worst->backward_error, results.front().retained_modes));
 }
+}  // namespace
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The verdict at `omega` by the certified root count at the retained and the
+// check level (the same two levels and agreement rule as the eigen verdict),
+// each counter cached per plant; an uncertified count falls back to the
+// eigenvalues of that analysed loop. No modes: the damping metrics are NaN.
+StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std::string& basis_key,
+                                  double omega, AnalysisCache* cache, CountStats* stats) {
+  const ClosedLoopDefinition& def = solver.definition();
+  const bool sampled = solver.sampled();
+  const std::vector<ControllerBlocks> k = AnalysedControllerBlocks(solver, def.controllers, omega);
+  StabilityCountOptions co;
+  co.w_ref = 2.0 * kPi * solver.band_hz();
+  StabilityMetrics s;
+  s.spectral_abscissa = s.min_damping_ratio = s.min_logdec = s.max_stable_freq_hz =
+      std::numeric_limits<double>::quiet_NaN();
+  s.worst_freq_hz = s.worst_real = s.worst_damping_ratio = std::numeric_limits<double>::quiet_NaN();
+  s.worst_label = "";
+  int counts[2] = {0, 0};
+  const int levels[2] = {solver.retained_modes(), solver.check_modes()};
+  for (int level = 0; level < 2; ++level) {
+    const int m = levels[level];
+    // The finer level checks a stable verdict; an unstable retained level is
+    // not stable whatever the finer one says (its count stays 0, not taken).
+    if (level == 1 && (m <= levels[0] || counts[0] > 0)) {
+      counts[1] = m <= levels[0] ? counts[0] : 0;
+      break;
+    }
+    // A plant's first design (and every design without a cache) is decided
+    // by the eigenvalues of its analysed loop; the counter is built for the
+    // second and serves the rest.
+    const std::string key =
+        LoopPlantKey(CacheKey().Add("basis", basis_key), def, sampled, omega, m).text();
+    if (!cache || !cache->SeenBefore(key)) {
+      counts[level] =
+          EigenvalueCount(solver.Plant(omega, m), k, solver.options().unstable_tolerance);
+      continue;
+    }
+    const std::shared_ptr<const StabilityCounter> counter = cache->GetCounter(key, [&] {
+      return std::make_shared<const StabilityCounter>(solver.Plant(omega, m), k, co);
+    });
+    const StabilityCount c = counter->Count(k);
+    ++stats->counts;
+    stats->points += c.points;
+    if (c.certified) {
+      counts[level] = c.unstable;
+      continue;
+    }
+    // Not certified: the eigenvalues of the same analysed loop decide.
+    ++stats->escalated;
+    if (stats->reasons.size() < 5)
+      stats->reasons.push_back(
+          fmt::format("{:.6g} rpm, {} modes: {}", RadPerSecToRpm(omega), m, c.reason));
+    counts[level] = EigenvalueCount(counter->plant(), k, solver.options().unstable_tolerance);
+  }
+  s.unstable_modes = counts[0];
+  s.check_unstable_modes = counts[1];
+  s.verdict_converged = counts[0] > 0 || counts[1] == 0;
+  s.stable = counts[0] == 0 && counts[1] == 0;
+  return s;
+}
+
 }  // namespace
 
 RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
@@ -455,7 +585,13 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
     if (study.closed_loop.enabled) {
       std::vector<ModalResult> points;
       out.closed_loop_speeds = study.closed_loop.speeds;
+      const bool counted = study.closed_loop.count && study.closed_loop.evaluation;
       for (double w : study.closed_loop.speeds) {
+        if (counted) {
+          out.stability.push_back(CountedStability(solver, key, w, cache, &out.counts));
+          stable_at.emplace_back(w, out.stability.back().stable);
+          continue;
+        }
         ClosedLoopModalResult r = solver.Solve(w);
         if (!r.modal.ok) {
           out.warnings.push_back(fmt::format("closed-loop solve at {:.6g} rpm failed: {}",
@@ -476,8 +612,10 @@ RunResults RunAnalyses(const Study& study, AnalysisCache* cache) {
       out.closed_loop_check_modes = solver.check_modes();
       out.closed_loop_band_hz = solver.band_hz();
       out.closed_loop_exclusions = options.exclusions;
-      out.closed_campbell =
-          TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
+      out.closed_loop_counted = counted;
+      if (!counted)
+        out.closed_campbell =
+            TrackModes(std::move(points), study.closed_loop.mac_threshold, solver.mac_length());
       ClosedLoopVerdictWarnings(out, &out.warnings);
       out.analyses.push_back("closed_loop");
     }

@@ -604,6 +604,7 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
       st.closed_loop.band_hz = c.Quantity("band", dim::Frequency()) / (2 * kPi);
       if (!(st.closed_loop.band_hz > 0)) c.Fail("band", "must be positive");
     }
+    st.closed_loop.count = c.Choice("verdict", {"eigen", "count"}, "eigen") == "count";
     st.closed_loop.mac_threshold = c.Quantity("mac_threshold", dim::None(), 0.5);
     if (!(st.closed_loop.mac_threshold > 0 && st.closed_loop.mac_threshold < 1))
       c.Fail("mac_threshold", "must lie in (0, 1)");
@@ -636,6 +637,10 @@ Study ParseStudy(const ConfigNode& root, const std::string& file) {
         er.Finish();
         st.closed_loop.exclusions.push_back(e);
       }
+      if (st.closed_loop.count && !st.closed_loop.exclusions.empty())
+        c.Fail("exclude",
+               "exclusions need each mode's loop gain, which the counted verdict (verdict: count) "
+               "does not compute; use verdict: eigen");
     }
     c.Finish();
   }

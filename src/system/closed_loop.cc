@@ -50,7 +50,7 @@ std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearing
       v.push_back({sn::Inject(b.name, a), "V", sn::Axis(b.name, a) + ".controller"});
   for (int n : force_nodes)
     for (int a = 0; a < 2; ++a) v.push_back({sn::Force(n, a), "N", "structure"});
-  if (form == ControllerForm::kOpen)
+  if (form != ControllerForm::kStates)
     for (const auto& b : bearings)
       for (int a = 0; a < 2; ++a)
         v.push_back({sn::CommandIn(b.name, a), "V", sn::Axis(b.name, a) + ".controller"});
@@ -165,12 +165,32 @@ std::complex<double> AxisControllerResponse(const ControllerSpec& spec,
   return k;
 }
 
+std::vector<std::complex<double>> AxisControllerResponses(const ControllerSpec& spec,
+                                                          const AmplifierSpec& amplifier,
+                                                          double omega,
+                                                          const std::vector<double>& w) {
+  if (!spec.digital.enabled()) {
+    std::vector<cd> out;
+    for (double x : w) out.push_back(AxisControllerResponse(spec, amplifier, omega, x));
+    return out;
+  }
+  const double T = spec.digital.SamplePeriod();
+  std::vector<cd> z;
+  for (double x : w) z.push_back(std::exp(cd(0.0, x) * T));
+  std::vector<cd> k = DiscreteControllerTf(spec, omega, z);
+  for (size_t i = 0; i < w.size(); ++i) {
+    k[i] *= SampledDataFactor(spec.digital, w[i]);
+    if (amplifier.delay > 0) k[i] *= std::exp(-cd(0.0, w[i]) * amplifier.delay);
+  }
+  return k;
+}
+
 ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omega,
                                     ControllerForm form) {
   const int nq = static_cast<int>(def.M.rows());
   const int nb = static_cast<int>(def.bearings.size());
   const int naxes = 2 * nb;
-  const bool open = form == ControllerForm::kOpen;
+  const bool open = form != ControllerForm::kStates;  // no controller states, command inputs
   if (static_cast<int>(def.controllers.size()) != naxes)
     throw std::invalid_argument("controllers: one per bearing axis is required");
   ClosedLoopBlocks b;
@@ -222,8 +242,9 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
       const ControllerSpec& spec = def.controllers[2 * bi + a];
       d.aaf = AntiAliasFilter(spec.digital);
       d.ctrl = open ? StaticGain(0.0) : RealizeController(DelayModelController(spec), omega);
-      d.amp_delay =
-          open ? StaticGain(1.0) : PadeDelay(bs.amplifier.delay, bs.amplifier.delay_order);
+      d.amp_delay = form == ControllerForm::kOpen
+                        ? StaticGain(1.0)
+                        : PadeDelay(bs.amplifier.delay, bs.amplifier.delay_order);
       d.ic = nw++;
       d.z = nw++;
       if (d.we > 0) d.ie = nw++;

@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "ambsynth/study/config_tree.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
+#include "testutil/amb_rig.h"
 #include "testutil/testutil.h"
 
 namespace ambsynth {
@@ -150,6 +152,58 @@ TEST(CacheKey, StudyKeysFollowTheParsedStudy) {
   ratio.model.short_element_ratio = 0.3;
   EXPECT_NE(ModelKey(ratio), ModelKey(a));
   EXPECT_NE(StructureKey(ratio), StructureKey(a));
+}
+
+}  // namespace
+}  // namespace ambsynth
+
+namespace ambsynth {
+namespace {
+
+// The plant key of the counted verdict (study/runner.h LoopPlantKey) changes
+// with every bearing and digital field the loop assembly reads, and not with
+// the controller's gains and filters (which the counter takes per design).
+TEST(CacheKey, LoopPlantKeyFollowsThePlantOnly) {
+  const testing::Rig r = testing::MakeRig();
+  const CacheKey basis = CacheKey().Add("basis", std::string("b"));
+  const auto key = [&](const ClosedLoopDefinition& d, bool sampled = false, double w = 100.0,
+                       int m = 10) { return LoopPlantKey(basis, d, sampled, w, m); };
+  const CacheKey k0 = key(r.def);
+  std::vector<std::function<void(ClosedLoopDefinition*)>> plant = {
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.turns += 1; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.gap *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.pole_area *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.bias_current *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.winding.resistance = 0.81; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].actuator.eddy_current_corner = 1e4; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].amplifier.gain *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].amplifier.bandwidth_hz *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].amplifier.delay = 1e-5; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].sensor_x.gain *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].sensor_y.bandwidth_hz *= 1.01; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].sensor_x.angle = 0.1; },
+      [](ClosedLoopDefinition* d) { d->bearings[0].frame_angle = 0.1; },
+      [](ClosedLoopDefinition* d) { d->controllers[1].digital.sample_rate_hz = 1e4; },
+      [](ClosedLoopDefinition* d) { d->controllers[0].digital.computation_delay = 1e-5; },
+      [](ClosedLoopDefinition* d) { d->controllers[0].digital.anti_alias_hz = 3e3; },
+  };
+  for (size_t i = 0; i < plant.size(); ++i) {
+    ClosedLoopDefinition d = r.def;
+    plant[i](&d);
+    EXPECT_NE(key(d), k0) << "plant field " << i;
+  }
+  EXPECT_NE(key(r.def, true), k0);
+  EXPECT_NE(key(r.def, false, 101.0), k0);
+  EXPECT_NE(key(r.def, false, 100.0, 11), k0);
+  EXPECT_NE(LoopPlantKey(CacheKey().Add("basis", std::string("c")), r.def, false, 100.0, 10), k0);
+  ClosedLoopDefinition gains = r.def;
+  for (auto& c : gains.controllers) {
+    c.kp *= 2;
+    c.kd *= 2;
+    c.tau_d *= 2;
+    c.leads.push_back(LeadSpec{});
+  }
+  EXPECT_EQ(key(gains), k0);
 }
 
 }  // namespace

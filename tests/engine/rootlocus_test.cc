@@ -1,6 +1,7 @@
 // studies/flywheel_rootlocus.yaml: its stability map at a few grid points
-// equals a direct evaluation of the same candidate, and a one-variable sweep
-// writes a root locus equal to the direct closed-loop eigenvalues.
+// (counted verdicts) equals a direct evaluation of the same candidate (the
+// eigen-analysis), and a one-variable sweep writes a root locus equal to the
+// direct closed-loop eigenvalues.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +32,8 @@ TEST(RootLocus, StabilityMapMatchesDirectEvaluations) {
   const auto r =
       RunCli("run " + study + " --out " + dir.File("rl") +
              " --jobs 2 --set sweep.variables.kp.points=2 --set sweep.variables.kd.from=0.0008 "
-             "--set sweep.variables.kd.to=0.01 --set sweep.variables.kd.points=2");
+             "--set sweep.variables.kd.to=0.01 --set sweep.variables.kd.points=2 "
+             "--set analyses.closed_loop.speeds.points=3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto map = ReadCsv(dir.File("rl/stability_map.csv"));
   ASSERT_EQ(map.size(), 1u + 4u * 3u);  // header + 4 candidates x 3 speeds
@@ -40,18 +42,21 @@ TEST(RootLocus, StabilityMapMatchesDirectEvaluations) {
   // Direct evaluation of two of the grid points: (kp 80, kd 0.0008) and (kp 0, kd 0.01).
   for (int row : {7, 4}) {
     const std::string kp = map[row][0], kd = map[row][1];
-    const Study st = LoadStudy(study, {"controllers.0.kp=" + kp, "controllers.0.kd=" + kd});
+    const Study st = LoadStudy(study, {"controllers.0.kp=" + kp, "controllers.0.kd=" + kd,
+                                       "analyses.closed_loop.speeds.points=3"});
     const RunResults res = RunAnalyses(st);
     ASSERT_EQ(res.stability.size(), 3u);
     // The three rows of this candidate start at the first row with the same kp, kd.
     int first = 1;
     while (!(map[first][0] == kp && map[first][1] == kd)) ++first;
+    // The study's verdict: count: the sweep's verdicts are root counts
+    // (analysis/stability_count.h, no eigenvalues: empty abscissa and damping
+    // cells); the direct run is the eigen-analysis of the same model.
     for (int s = 0; s < 3; ++s) {
       const auto& c = map[first + s];
       EXPECT_NEAR(std::stod(c[2]), RadPerSecToRpm(res.closed_loop_speeds[s]), 1e-9);
-      EXPECT_NEAR(std::stod(c[3]), res.stability[s].spectral_abscissa,
-                  1e-9 * std::max(1.0, std::abs(res.stability[s].spectral_abscissa)));
-      EXPECT_NEAR(std::stod(c[4]), res.stability[s].min_damping_ratio, 1e-12);
+      EXPECT_EQ(c[3], "");
+      EXPECT_EQ(c[4], "");
       EXPECT_EQ(c[5], res.stability[s].stable ? "true" : "false");
     }
   }

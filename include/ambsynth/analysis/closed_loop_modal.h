@@ -106,6 +106,24 @@ struct AnalysedLoop {
   int full_states = 0;       ///< states of the assembled full model
 };
 
+/// The loop split at the controllers: the plant they close, x' = A x + B u
+/// (sampled data, T > 0: x[k+1] = A x[k] + B u[k]), e = C x, with u_j the
+/// output and e_j the input (without injection) of axis j's controller. The
+/// analysed loop is this plant closed by the controllers (CloseAtControllers).
+struct LoopPlant {
+  Eigen::MatrixXd A, B, C;
+  double T = 0.0;
+  int structural_modes = 0;
+  std::vector<SignalInfo> states;
+};
+
+/// Closes `plant` with one SISO controller per axis (continuous or discrete
+/// matrices alike): xc_j' = Ac xc_j + Bc (e_j + inject_j),
+/// u_j = Cc xc_j + Dc (e_j + inject_j). States [plant; controllers in axis
+/// order]; `B_inject` the inject inputs (the controller input is C x + inject).
+void CloseAtControllers(const LoopPlant& plant, const std::vector<StateSpace>& controllers,
+                        Eigen::MatrixXd* A, Eigen::MatrixXd* B_inject);
+
 struct StabilityMetrics {
   double spectral_abscissa = 0.0;  ///< 1/s, max Re over the modes in the verdict
   double min_damping_ratio = 0.0;
@@ -183,6 +201,8 @@ struct ClosedLoopBasis {
 ClosedLoopBasis ComputeClosedLoopBasis(const RotorModel& model, const SparseMatrixD& basis_K,
                                        const ClosedLoopModalOptions& options, double band_hz);
 
+bool IsSampledData(const std::vector<ControllerSpec>& controllers);
+
 class ClosedLoopModalSolver {
  public:
   /// `basis_K` is the full-size stiffness for the basis (K + K_nom); `def` the
@@ -229,6 +249,19 @@ class ClosedLoopModalSolver {
                                     Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                                     Eigen::MatrixXd* T = nullptr) const;
 
+  /// The analysed loop at `omega` with `m` modes split at the controllers: the
+  /// plant (the reduced kPlant loop, or for digital controllers the sampled
+  /// kOpen plant with its delay lines, as Analysed) and, for any controllers of
+  /// this loop, their realisation in the analysed model (Controllers: the
+  /// delay-model chain, or the Tustin chain). CloseAtControllers(Plant(w, m),
+  /// Controllers(def.controllers, w)) is Analysed(w, m) up to the state order
+  /// of the continuous form.
+  LoopPlant Plant(double omega, int m = 0) const;
+  std::vector<StateSpace> Controllers(const std::vector<ControllerSpec>& controllers,
+                                      double omega) const;
+  bool sampled() const { return IsSampledData(def_.controllers) && !options_.delay_model; }
+  const ClosedLoopModalOptions& options() const { return options_; }
+
   const ClosedLoopDefinition& definition() const { return def_; }
   int retained_modes() const { return n_; }
   int check_modes() const { return n_check_; }
@@ -239,6 +272,9 @@ class ClosedLoopModalSolver {
 
  private:
   AnalysedLoop Build(const ClosedLoopBlocks& loop, int m) const;
+  LoopPlant SampledPlant(const ClosedLoopBlocks& loop, const Eigen::MatrixXd& Ap,
+                         const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                         const Eigen::MatrixXd& D, int m) const;
   Eigen::MatrixXd Reduce(const ClosedLoopBlocks& blocks, int m, Eigen::MatrixXd* B = nullptr,
                          Eigen::MatrixXd* C = nullptr, Eigen::MatrixXd* D = nullptr,
                          Eigen::MatrixXd* T = nullptr) const;

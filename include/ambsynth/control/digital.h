@@ -100,6 +100,11 @@ DiscreteStateSpace Tustin(const StateSpace& g, double T, double prewarp_w);
 /// CheckController, and "sample_rate: ..." for an analog spec (sample_rate_hz = 0).
 DiscreteStateSpace DiscretizeController(const ControllerSpec& spec, double omega);
 
+/// The blocks of that chain, each Tustin-discretised (the StateSpace holds the
+/// discrete matrices): the parallel P + I + D block ("pid") first, then the
+/// leads, notches, low-pass in series. DiscretizeController is their series.
+std::vector<ControllerBlock> DiscreteChain(const ControllerSpec& spec, double omega);
+
 /// The digital chain's states after its notch schedule changes between spin
 /// speeds `omega_from` and `omega_to`, given its states `x`
 /// (DiscretizeController at `omega_from`) and its input sample `e`: as
@@ -118,6 +123,9 @@ Eigen::VectorXd TransferDiscreteControllerStates(const ControllerSpec& spec, dou
 /// DiscretizeController.
 std::complex<double> DiscreteControllerTf(const ControllerSpec& spec, double omega,
                                           std::complex<double> z);
+/// The same at several z (the chain built once).
+std::vector<std::complex<double>> DiscreteControllerTf(const ControllerSpec& spec, double omega,
+                                                       const std::vector<std::complex<double>>& z);
 
 /// The fundamental-frequency factor of sampler, zero-order hold and computation delay at w
 /// (rad/s), e^{-j w T / 2} sin(w T / 2) / (w T / 2) e^{-j w tau_c} (see the top of this file;

@@ -4,16 +4,26 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "ambsynth/analysis/campbell.h"
 #include "ambsynth/analysis/closed_loop_modal.h"
 #include "ambsynth/analysis/frequency_response.h"
+#include "ambsynth/analysis/stability_count.h"
 #include "ambsynth/analysis/static_load.h"
 #include "ambsynth/study/study_config.h"
 
 namespace ambsynth {
+
+/// What the counted verdicts of a run did (analyses.closed_loop.verdict: count).
+struct CountStats {
+  int counts = 0;                    ///< root counts (speeds x levels)
+  int escalated = 0;                 ///< not certified: decided by eigenvalues
+  long points = 0;                   ///< contour evaluations
+  std::vector<std::string> reasons;  ///< the first few escalations' reasons
+};
 
 struct RunResults {
   std::shared_ptr<const RotorModel> model;
@@ -25,7 +35,10 @@ struct RunResults {
   std::vector<BearingStaticLoad> static_loads;
   std::vector<std::string> warnings;
   std::vector<std::string> analyses;  ///< names of the analyses run
-  int retained_modes = 0;             ///< largest level a modal solve used (analysis/modal.h)
+  /// The closed-loop verdicts came from root counts (no modes, NaN damping).
+  bool closed_loop_counted = false;
+  CountStats counts;
+  int retained_modes = 0;  ///< largest level a modal solve used (analysis/modal.h)
   int check_modes = 0;
   double max_convergence_change = 0.0;
   /// Over the modes reported unrefined only (refinement off): what the
@@ -104,6 +117,15 @@ CacheKey StructureKey(const Study& study);
 /// basis options it reads (modes, check_modes, shift) and the band.
 CacheKey ClosedLoopBasisKey(const CacheKey& structure, const std::vector<SpringSpec>& nominal,
                             const ClosedLoopModalOptions& options, double band_hz);
+/// The plant the controllers close at one speed and level of modes
+/// (ClosedLoopModalSolver::Plant): the basis, the speed, the level, whether
+/// it is sampled data, and what the assembly reads of each bearing axis (its
+/// nodes and directions, Ki, Ks, coil R and L, amplifier loop gain,
+/// transconductance and delay, back-EMF, sensor gain, bandwidth and nodes,
+/// eddy-current corner) and of each controller's digital implementation
+/// (sample rate, computation delay, anti-alias filter).
+CacheKey LoopPlantKey(const CacheKey& basis, const ClosedLoopDefinition& def, bool sampled,
+                      double omega, int modes);
 
 /// The closed loop of a study: the structure without the bearings' equivalent
 /// springs, the loop definition, and the basis stiffness (structure plus each
@@ -151,6 +173,7 @@ class AnalysisCache {
   struct Stats {
     int model_hits = 0, model_misses = 0;
     int structure_hits = 0, structure_misses = 0, basis_hits = 0, basis_misses = 0;
+    int counter_hits = 0, counter_misses = 0;
   };
   Stats stats() const;
 
@@ -168,6 +191,14 @@ class AnalysisCache {
                                                 const std::function<Structure()>& make);
   std::shared_ptr<const ClosedLoopBasis> GetBasis(const std::string& key,
                                                   const std::function<ClosedLoopBasis()>& make);
+  /// The per-speed root counters of `verdict: count` (LoopPlantKey), kept
+  /// for up to kCounterCapacity speeds and levels (about 8 MB each).
+  std::shared_ptr<const StabilityCounter> GetCounter(
+      const std::string& key, const std::function<std::shared_ptr<const StabilityCounter>()>& make);
+  /// Whether `key` was asked for before (and records it): a counter pays off
+  /// from a plant's second design on, so the first is decided by eigenvalues.
+  bool SeenBefore(const std::string& key);
+  static constexpr size_t kCounterCapacity = 48;
 
  private:
   template <class T>
@@ -177,12 +208,18 @@ class AnalysisCache {
   template <class T>
   std::shared_ptr<const T> Get(Lru<T>* lru, const std::string& key, const std::function<T()>& make,
                                int* hits, int* misses);
+  template <class T>
+  std::shared_ptr<const T> GetShared(Lru<T>* lru, const std::string& key,
+                                     const std::function<std::shared_ptr<const T>()>& make,
+                                     int* hits, int* misses, size_t capacity);
 
   size_t capacity_;
   mutable std::mutex mutex_;
   Lru<RotorModel> models_;
   Lru<Structure> structures_;
   Lru<ClosedLoopBasis> bases_;
+  Lru<StabilityCounter> counters_;
+  std::set<std::string> seen_;
   Stats stats_;
 };
 

@@ -42,7 +42,10 @@
 //     ucs_map:         {springs: [names], stiffness: GRID, critical_speeds}
 //                      (a module: src/analyses/ucs_map/ucs_map.cc)
 //     closed_loop:     {speeds: GRID, band, mac_threshold,   (needs `controllers`)
+//                       verdict: eigen | count,
 //                       exclude: [{above, below, label, reason, max_loop_gain_db}]}
+//                      verdict: count takes sweep/optimisation verdicts from
+//                      the certified root count (analysis/stability_count.h)
 //                      the verdict covers every retained mode; an exclusion
 //                      (frequency range in Hz and/or label, a reason required)
 //                      takes a mode out only when |L| < max_loop_gain_db
@@ -111,6 +114,14 @@ struct ClosedLoopAnalysisSpec {
   double mac_threshold = 0.5;
   /// Modes left out of the verdict when gain-stabilised (closed_loop_modal.h).
   std::vector<ModeExclusion> exclusions;
+  /// `verdict: count`: sweep and optimisation evaluations take the verdict
+  /// from the certified root count (analysis/stability_count.h; no modes, no
+  /// damping metrics), reported designs from the eigen-analysis; the modal
+  /// basis then uses each bearing's Ks as its nominal stiffness (independent
+  /// of the controllers, so that every candidate shares the per-speed plant).
+  bool count = false;
+  /// Set by the study engine for its evaluations (engine/sweep.cc).
+  bool evaluation = false;
 };
 
 struct SensitivitySpec {

@@ -112,7 +112,10 @@ struct ClosedLoopBlocks {
   int states() const { return 2 * nq() + nw(); }
 };
 
-enum class ControllerForm { kStates, kOpen };
+/// kPlant: as kOpen (command inputs, no controller states) but with the
+/// amplifier delay's Pade approximant of kStates: the plant the controller
+/// chains of the continuous analysis close (analysis/stability_count.h).
+enum class ControllerForm { kStates, kOpen, kPlant };
 
 /// Pade order of the delay model of a digital controller (kStates).
 inline constexpr int kDelayModelPadeOrder = 4;
@@ -132,6 +135,11 @@ ControllerSpec DelayModelController(const ControllerSpec& spec);
 /// times the amplifier delay e^{-j w delay}.
 std::complex<double> AxisControllerResponse(const ControllerSpec& spec,
                                             const AmplifierSpec& amplifier, double omega, double w);
+/// The same at several frequencies (a digital chain built once).
+std::vector<std::complex<double>> AxisControllerResponses(const ControllerSpec& spec,
+                                                          const AmplifierSpec& amplifier,
+                                                          double omega,
+                                                          const std::vector<double>& w);
 
 /// First-order descriptor form E x' = A x + B u, y = C x + D u with
 /// x = [q; q'; w] and E = blkdiag(I, M, I) (sparse).

@@ -1,0 +1,121 @@
+// Certified count of the unstable closed-loop roots of a loop whose
+// controllers change, by the argument principle on the return difference
+// relative to a base design: no eigen-solve per design.
+//
+// The loop at one speed is a plant P (LoopPlant, analysis/closed_loop_modal.h:
+// the analysed model split at the controllers) closed by one SISO controller
+// K_j per axis, u = K e. For a base design K0 (closed loop A0, eigen-
+// decomposed once) and a design K:
+//
+//   det(x I - A) / det(x I - A0) = [det(x I - Ak) / det(x I - Ak0)] f(x),
+//   f(x) = det(I - T0(x) (K(x) - K0(x))),  T0 = (I - P K0)^-1 P,
+//
+// x = s (continuous) or z (sampled data); T0 is the base closed loop's
+// transfer from a command added to u to e, in pole-residue form from its
+// eigenvectors (checked against direct solves at sample points). Counting
+// roots outside the stability region (Re s > 0, |z| > 1) on the boundary
+// (s = j w, w: 0 -> inf; z = e^{j theta}, theta: 0 -> pi; by conjugate
+// symmetry the other half is the mirror, and f -> 1 at s -> inf, z -> inf):
+//
+//   Z = Z0 + Zk - Zk0 - Delta / pi,   Delta = the phase change of f on the half,
+//
+// Z0 the base's unstable roots (its eigenvalues), Zk, Zk0 the controllers'
+// unstable poles (their small eigenproblems).
+//
+// Evidence. Delta is summed over an adaptive partition of the contour: an
+// interval [a, b] of the parameter is accepted when h max(|g(a)|, |g(b)|) <=
+// max_step and log(f(b)/f(a)) agrees with the trapezoid h (g(a) + g(b)) / 2
+// to `consistency`, g = d log f / dt = tr(M^-1 M') dx/dt, M = I - T0 (K - K0);
+// otherwise it is halved. A root or pole of f near the contour is therefore
+// resolved by the halving (its d log f / dt grows like 1 / distance), and one
+// on it stops the halving. The count is certified when every interval is
+// accepted, no interval is shorter than `resolution` times its distance from
+// the contour's start (a root within ~1e-7 relative of the boundary is not
+// counted either way), |f| stays above `min_abs` and Delta / pi is an integer
+// to 0.05. Otherwise the count is not certified, with the reason, and the
+// caller decides by eigenvalues (the verdict of ClosedLoopModalSolver).
+//
+// Conventions: the verdict's tolerance marks Re(lambda) <= tol |lambda| as
+// stable (tol = 1e-9); the count's boundary is Re s = 0 with roots within the
+// resolution refused, so a certified count equals the eigenvalue verdict.
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/control/state_space.h"
+
+namespace ambsynth {
+
+struct StabilityCountOptions {
+  double unstable_tolerance = 1e-9;  ///< as ClosedLoopModalOptions (for Z0 and Zk)
+  int initial_level = 5;             ///< 2^7 intervals to start with
+  int memo_level = 14;               ///< base values kept at 2^14 + 1 points (8 MB at 4 axes)
+  double max_step = 0.6;             ///< rad: h |d log f / dt| per interval
+  double consistency = 0.05;         ///< |log(f_b / f_a) - trapezoid|
+  double resolution = 1e-7;          ///< shortest interval relative to its parameter
+  double min_abs = 1e-13;            ///< |f| below: a root on the contour
+  int max_points = 40000;
+  /// Continuous: the frequency (rad/s) at the middle of the parameter,
+  /// w = w_ref tan(pi t / 2).
+  double w_ref = 0.0;
+};
+
+struct StabilityCount {
+  bool certified = false;
+  int unstable = 0;      ///< roots outside the stability region (when certified)
+  std::string reason;    ///< why it is not certified
+  int points = 0;        ///< contour evaluations (base values reused included)
+  double winding = 0.0;  ///< Delta / pi
+  double min_abs = 0.0;  ///< min |f| on the contour
+  double at_hz = 0.0;    ///< where the evidence failed (Hz), when not certified
+};
+
+/// One controller as its chain of SISO blocks in series (continuous or
+/// discrete matrices, as the plant): the transfer is the product.
+using ControllerBlocks = std::vector<StateSpace>;
+
+class StabilityCounter {
+ public:
+  /// `plant` and the base controllers (one chain per axis) at one speed.
+  StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks> base,
+                   StabilityCountOptions options);
+  ~StabilityCounter();
+  StabilityCounter(const StabilityCounter&) = delete;
+  StabilityCounter& operator=(const StabilityCounter&) = delete;
+
+  /// False when the base cannot serve (its eigenvectors do not reproduce T0,
+  /// a base mode on the boundary): message() says why; Count then refuses.
+  bool ok() const;
+  const std::string& message() const;
+  int base_unstable() const;  ///< Z0
+  int base_states() const;
+  const LoopPlant& plant() const;
+
+  /// The count for controllers `k` (one chain per axis, the same plant).
+  /// Thread-safe.
+  StabilityCount Count(const std::vector<ControllerBlocks>& k) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The reference: the unstable eigenvalues (Re lambda > tolerance |lambda|,
+/// sampled data through log(z) / T) of `plant` closed by `k` (dgeevx).
+int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+                    double tolerance = 1e-9);
+
+/// The controllers of `specs` at `omega` as the analysed model of `solver`
+/// realises them, block by block (the delay-model chain, control/controller.h
+/// ControllerChain of DelayModelController, or the Tustin chain,
+/// control/digital.h DiscreteChain).
+std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolver& solver,
+                                                       const std::vector<ControllerSpec>& specs,
+                                                       double omega);
+
+}  // namespace ambsynth

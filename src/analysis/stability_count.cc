@@ -1,0 +1,634 @@
+#include "ambsynth/analysis/stability_count.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+
+#include "ambsynth/control/controller.h"
+#include "ambsynth/control/digital.h"
+#include "ambsynth/linalg/dense_eigen.h"
+#include "ambsynth/system/closed_loop.h"
+
+namespace ambsynth {
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kTop = 60;  // contour parameters are integers at 2^-60
+constexpr std::uint64_t kOne = std::uint64_t{1} << kTop;
+constexpr int kMaxAxes = 8;
+constexpr int kMaxBlock = 16;  // states of one controller block
+
+// 1 / d without the library's overflow-guarded complex division (the
+// operands here are finite and far from the double range's ends).
+inline cd Inv(cd d) {
+  const double s = 1.0 / (d.real() * d.real() + d.imag() * d.imag());
+  return {d.real() * s, -d.imag() * s};
+}
+
+// det(M) and tr(M^-1 P) of n x n matrices (n <= kMaxAxes, column-major
+// arrays), by Gaussian elimination with partial pivoting on [M | P].
+void DetAndTrace(int n, cd* M, cd* P, cd* det, cd* trace) {
+  cd d = 1.0;
+  for (int k = 0; k < n; ++k) {
+    int piv = k;
+    double best = std::norm(M[k + n * k]);
+    for (int i = k + 1; i < n; ++i)
+      if (std::norm(M[i + n * k]) > best) {
+        best = std::norm(M[i + n * k]);
+        piv = i;
+      }
+    if (piv != k) {
+      for (int j = 0; j < n; ++j) {
+        std::swap(M[k + n * j], M[piv + n * j]);
+        std::swap(P[k + n * j], P[piv + n * j]);
+      }
+      d = -d;
+    }
+    const cd pk = M[k + n * k];
+    d *= pk;
+    if (best == 0.0) {
+      *det = 0.0;
+      *trace = cd(std::numeric_limits<double>::infinity(), 0.0);
+      return;
+    }
+    const cd ip = Inv(pk);
+    for (int i = k + 1; i < n; ++i) {
+      const cd l = M[i + n * k] * ip;
+      if (l == 0.0) continue;
+      for (int j = k + 1; j < n; ++j) M[i + n * j] -= l * M[k + n * j];
+      for (int j = 0; j < n; ++j) P[i + n * j] -= l * P[k + n * j];
+    }
+  }
+  // Back substitution of U X = P; only the diagonal of X is needed, but X's
+  // rows below feed those above: solve column by column.
+  cd tr = 0.0;
+  cd x[kMaxAxes];
+  for (int j = 0; j < n; ++j) {
+    for (int i = n - 1; i >= 0; --i) {
+      cd v = P[i + n * j];
+      for (int c = i + 1; c < n; ++c) v -= M[i + n * c] * x[c];
+      x[i] = v * Inv(M[i + n * i]);
+    }
+    tr += x[j];
+  }
+  *det = d;
+  *trace = tr;
+}
+
+// One SISO block: G(x) = C (x I - A)^-1 B + D and G'(x).
+struct Block {
+  int n = 0;
+  Eigen::MatrixXcd A;
+  Eigen::VectorXcd B;
+  Eigen::RowVectorXcd C;
+  double D = 0.0;
+  cd a1 = 0.0, cb1 = 0.0;  // n == 1
+  cd a[4], b[2], c[2];     // n == 2
+
+  explicit Block(const StateSpace& g)
+      : n(g.states()),
+        A(g.A.cast<cd>()),
+        B(g.B.col(0).cast<cd>()),
+        C(g.C.row(0).cast<cd>()),
+        D(g.D(0, 0)) {
+    if (n == 1) {
+      a1 = g.A(0, 0);
+      cb1 = g.C(0, 0) * g.B(0, 0);
+    }
+    if (n == 2) {
+      a[0] = g.A(0, 0), a[1] = g.A(0, 1), a[2] = g.A(1, 0), a[3] = g.A(1, 1);
+      b[0] = g.B(0, 0), b[1] = g.B(1, 0), c[0] = g.C(0, 0), c[1] = g.C(0, 1);
+    }
+  }
+  void Eval(cd x, cd* g, cd* dg) const {
+    if (n == 0) {
+      *g = D;
+      *dg = 0.0;
+      return;
+    }
+    if (n == 1) {
+      const cd r = Inv(x - a1);
+      *g = cb1 * r + D;
+      *dg = -cb1 * r * r;
+      return;
+    }
+    if (n == 2) {
+      // (x I - A)^-1 = adj / det for the 2 x 2.
+      const cd m00 = x - a[0], m01 = -a[1], m10 = -a[2], m11 = x - a[3];
+      const cd inv = Inv(m00 * m11 - m01 * m10);
+      const cd v0 = (m11 * b[0] - m01 * b[1]) * inv, v1 = (m00 * b[1] - m10 * b[0]) * inv;
+      const cd w0 = (m11 * v0 - m01 * v1) * inv, w1 = (m00 * v1 - m10 * v0) * inv;
+      *g = c[0] * v0 + c[1] * v1 + D;
+      *dg = -(c[0] * w0 + c[1] * w1);
+      return;
+    }
+    // Gaussian elimination with partial pivoting on [x I - A | B], then
+    // v = (x I - A)^-1 B and w = (x I - A)^-1 v.
+    cd M[kMaxBlock * kMaxBlock], v[kMaxBlock], w[kMaxBlock];
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) M[i + n * j] = (i == j ? x : cd(0.0)) - A(i, j);
+    for (int i = 0; i < n; ++i) v[i] = B(i);
+    int perm[kMaxBlock];
+    for (int k = 0; k < n; ++k) {
+      int piv = k;
+      for (int i = k + 1; i < n; ++i)
+        if (std::norm(M[i + n * k]) > std::norm(M[piv + n * k])) piv = i;
+      perm[k] = piv;
+      if (piv != k) {
+        for (int j = 0; j < n; ++j) std::swap(M[k + n * j], M[piv + n * j]);
+        std::swap(v[k], v[piv]);
+      }
+      const cd ip = Inv(M[k + n * k]);
+      for (int i = k + 1; i < n; ++i) {
+        const cd l = M[i + n * k] * ip;
+        M[i + n * k] = l;
+        for (int j = k + 1; j < n; ++j) M[i + n * j] -= l * M[k + n * j];
+        v[i] -= l * v[k];
+      }
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      for (int q = i + 1; q < n; ++q) v[i] -= M[i + n * q] * v[q];
+      v[i] *= Inv(M[i + n * i]);
+    }
+    // w: the same factors on v (the row swaps in their order, then L, then U).
+    for (int i = 0; i < n; ++i) w[i] = v[i];
+    for (int k = 0; k < n; ++k) {
+      if (perm[k] != k) std::swap(w[k], w[perm[k]]);
+      for (int i = k + 1; i < n; ++i) w[i] -= M[i + n * k] * w[k];
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      for (int q = i + 1; q < n; ++q) w[i] -= M[i + n * q] * w[q];
+      w[i] *= Inv(M[i + n * i]);
+    }
+    cd gv = D, dgv = 0.0;
+    for (int i = 0; i < n; ++i) {
+      gv += C(i) * v[i];
+      dgv -= C(i) * w[i];
+    }
+    *g = gv;
+    *dg = dgv;
+  }
+};
+
+// A chain of blocks in series: K = prod G_b, K' by the product rule.
+struct Chain {
+  std::vector<Block> blocks;
+  void Eval(cd x, cd* k, cd* dk) const {
+    cd p = 1.0, dp = 0.0;
+    for (const Block& b : blocks) {
+      cd g, dg;
+      b.Eval(x, &g, &dg);
+      dp = dp * g + p * dg;
+      p *= g;
+    }
+    *k = p;
+    *dk = dp;
+  }
+};
+
+// The poles of a block (analytic up to 2 states, else dgeevx).
+void BlockPoles(const StateSpace& g, std::vector<cd>* out) {
+  const int n = g.states();
+  if (n == 1) {
+    out->push_back(g.A(0, 0));
+  } else if (n == 2) {
+    const double tr = g.A(0, 0) + g.A(1, 1);
+    const double det = g.A(0, 0) * g.A(1, 1) - g.A(0, 1) * g.A(1, 0);
+    const cd sq = std::sqrt(cd(0.25 * tr * tr - det, 0.0));
+    // The larger root first, the other from the product (no cancellation).
+    const cd r1 = 0.5 * tr + (tr >= 0 ? sq : -sq);
+    out->push_back(r1);
+    out->push_back(std::abs(r1) > 0 ? det / r1 : cd(0.0, 0.0));
+  } else if (n > 2) {
+    const GeneralEigenResult e = GeneralEigen(g.A, false, false);
+    for (long i = 0; i < e.values.size(); ++i) out->push_back(e.values(i));
+  }
+}
+
+bool BlocksFit(const ControllerBlocks& c) {
+  for (const StateSpace& b : c)
+    if (b.states() > kMaxBlock) return false;
+  return true;
+}
+
+bool SameBlocks(const ControllerBlocks& a, const ControllerBlocks& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const StateSpace &x = a[i], &y = b[i];
+    if (x.A.rows() != y.A.rows() || x.B.rows() != y.B.rows() || x.C.cols() != y.C.cols())
+      return false;
+    if (x.A != y.A || x.B != y.B || x.C != y.C || x.D != y.D) return false;
+  }
+  return true;
+}
+
+// The continuous-time eigenvalue of a pole (z -> log(z) / T when sampled).
+cd ContinuousPole(cd p, double T) {
+  if (T <= 0) return p;
+  const double r = std::abs(p);
+  if (r < 1e-300) return cd(-std::numeric_limits<double>::infinity(), 0.0);
+  return cd(std::log(r) / T, std::arg(p) / T);
+}
+
+}  // namespace
+
+struct StabilityCounter::Impl {
+  StabilityCountOptions opt;
+  LoopPlant plant;
+  double T = 0.0;  // sample period; 0: continuous
+  int na = 0;      // axes
+  bool ok = true;
+  std::string message;
+  int z0 = 0, zk0 = 0, states = 0;
+  Eigen::VectorXcd poles;     // kept base poles
+  Eigen::MatrixXcd residues;  // kept x (na * na), column-major T entries
+  std::vector<Chain> base;    // per axis
+  // Base values at the memo points.
+  int memo_shift = 0;
+  std::vector<Eigen::VectorXcd> memo_T, memo_dT, memo_K, memo_dK;
+
+  // Contour point of parameter index idx: x and dx/dt.
+  bool Point(std::uint64_t idx, cd* x, cd* dxdt) const {
+    const double t = std::ldexp(static_cast<double>(idx), -kTop);
+    if (T > 0) {
+      *x = std::polar(1.0, kPi * t);
+      *dxdt = cd(0.0, kPi) * *x;
+      return true;
+    }
+    if (idx >= kOne) return false;  // s = infinity
+    const double phi = 0.5 * kPi * t;
+    const double c = std::cos(phi);
+    *x = cd(0.0, opt.w_ref * std::tan(phi));
+    *dxdt = cd(0.0, opt.w_ref * 0.5 * kPi / (c * c));
+    return true;
+  }
+  double FrequencyHz(cd x) const {
+    return T > 0 ? std::arg(x) / (2.0 * kPi * T) : x.imag() / (2.0 * kPi);
+  }
+  void BaseT(cd x, Eigen::VectorXcd* Tv, Eigen::VectorXcd* dTv) const {
+    Eigen::VectorXcd c(poles.size());
+    for (long k = 0; k < poles.size(); ++k) c(k) = Inv(x - poles(k));
+    *Tv = residues.transpose() * c;
+    *dTv = -(residues.transpose() * c.cwiseProduct(c));
+  }
+  void BaseK(cd x, Eigen::VectorXcd* K, Eigen::VectorXcd* dK) const {
+    K->resize(na);
+    dK->resize(na);
+    for (int j = 0; j < na; ++j) base[j].Eval(x, &(*K)(j), &(*dK)(j));
+  }
+};
+
+StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks> base,
+                                   StabilityCountOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.opt = options;
+  m.T = plant.T;
+  m.plant = plant;
+  m.na = static_cast<int>(base.size());
+  const auto fail = [&m](std::string why) {
+    m.ok = false;
+    m.message = std::move(why);
+  };
+  if (m.na == 0 || m.na > kMaxAxes || plant.B.cols() != m.na || plant.C.rows() != m.na) {
+    fail(fmt::format("{} controller axes (1 to {} with one plant input and output each)", m.na,
+                     kMaxAxes));
+    return;
+  }
+  if (m.T <= 0 && !(m.opt.w_ref > 0)) {
+    fail("continuous loop without a reference frequency");
+    return;
+  }
+  std::vector<StateSpace> series;
+  for (const ControllerBlocks& c : base) {
+    if (c.empty() || !BlocksFit(c)) {
+      fail(fmt::format("a controller chain that is empty or has a block of more than {} states",
+                       kMaxBlock));
+      return;
+    }
+    StateSpace g = c.front();
+    for (size_t k = 1; k < c.size(); ++k) g = Series(g, c[k]);
+    series.push_back(std::move(g));
+    Chain ch;
+    for (const StateSpace& b : c) ch.blocks.emplace_back(b);
+    m.base.push_back(std::move(ch));
+  }
+  Eigen::MatrixXd A0, Binj;
+  CloseAtControllers(plant, series, &A0, &Binj);
+  const int n = static_cast<int>(A0.rows()), np = static_cast<int>(plant.A.rows());
+  m.states = n;
+  Eigen::MatrixXd Bc = Eigen::MatrixXd::Zero(n, m.na), Cc = Eigen::MatrixXd::Zero(m.na, n);
+  Bc.topRows(np) = plant.B;
+  Cc.leftCols(np) = plant.C;
+  const GeneralEigenResult e = GeneralEigen(A0, true, false);
+  if (e.info != 0) {
+    fail(fmt::format("dgeevx failed on the base loop (info {})", e.info));
+    return;
+  }
+  const double tol = m.opt.unstable_tolerance;
+  // Residues (C r_k)(R^-1 B)_k: R^-1 rather than the left eigenvectors, which
+  // a repeated eigenvalue (x and y alike at standstill) leaves unpaired.
+  const Eigen::MatrixXcd CR = Cc.cast<cd>() * e.vectors;
+  const Eigen::MatrixXcd RB = e.vectors.partialPivLu().solve(Bc.cast<cd>());
+  Eigen::MatrixXcd res(n, m.na * m.na);
+  Eigen::VectorXd rnorm(n);
+  for (int k = 0; k < n; ++k) {
+    const cd l = ContinuousPole(e.values(k), m.T);
+    if (l.real() > tol * std::abs(l)) ++m.z0;
+    Eigen::MatrixXcd Rk = CR.col(k) * RB.row(k);
+    res.row(k) = Eigen::Map<Eigen::RowVectorXcd>(Rk.data(), m.na * m.na);
+    rnorm(k) = res.row(k).cwiseAbs().maxCoeff();
+    if (!std::isfinite(rnorm(k))) {
+      fail("a defective eigenvalue of the base loop (residue not finite)");
+      return;
+    }
+  }
+  const double rmax = rnorm.size() ? rnorm.maxCoeff() : 0.0;
+  std::vector<int> kept;
+  for (int k = 0; k < n; ++k)
+    if (rnorm(k) > 1e-15 * rmax) kept.push_back(k);
+  m.poles.resize(static_cast<long>(kept.size()));
+  m.residues.resize(static_cast<long>(kept.size()), m.na * m.na);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    m.poles(static_cast<long>(i)) = e.values(kept[i]);
+    m.residues.row(static_cast<long>(i)) = res.row(kept[i]);
+    const cd l = ContinuousPole(e.values(kept[i]), m.T);
+    if (std::abs(l.real()) <= m.opt.resolution * std::abs(l)) {
+      fail(fmt::format("a mode of the base loop on the stability boundary ({:.6g} Hz)",
+                       l.imag() / (2.0 * kPi)));
+      return;
+    }
+  }
+  for (const ControllerBlocks& c : base) {
+    std::vector<cd> poles;
+    for (const StateSpace& b : c) BlockPoles(b, &poles);
+    for (const cd p : poles) {
+      const cd l = ContinuousPole(p, m.T);
+      if (l.real() > tol * std::abs(l)) ++m.zk0;
+    }
+  }
+  // The pole-residue form against direct solves of the base loop.
+  for (double t : {0.13, 0.37, 0.61, 0.89}) {
+    cd x, dx;
+    m.Point(static_cast<std::uint64_t>(std::ldexp(t, kTop)), &x, &dx);
+    Eigen::MatrixXcd Mx = -A0.cast<cd>();
+    Mx.diagonal().array() += x;
+    const Eigen::MatrixXcd direct =
+        Cc.cast<cd>() * Eigen::PartialPivLU<Eigen::MatrixXcd>(Mx).solve(Bc.cast<cd>());
+    Eigen::VectorXcd Tv, dTv;
+    m.BaseT(x, &Tv, &dTv);
+    const Eigen::MatrixXcd pr = Eigen::Map<const Eigen::MatrixXcd>(Tv.data(), m.na, m.na);
+    const double err = (pr - direct).norm() / std::max(direct.norm(), 1e-300);
+    if (!(err <= 1e-5)) {
+      fail(
+          fmt::format("the base loop's eigenvectors reproduce its transfer only to {:.1e} at "
+                      "{:.6g} Hz",
+                      err, m.FrequencyHz(x)));
+      return;
+    }
+  }
+  m.memo_shift = kTop - m.opt.memo_level;
+  const int count = (1 << m.opt.memo_level) + 1;
+  m.memo_T.resize(count);
+  m.memo_dT.resize(count);
+  m.memo_K.resize(count);
+  m.memo_dK.resize(count);
+  for (int i = 0; i < count; ++i) {
+    cd x, dx;
+    if (!m.Point(static_cast<std::uint64_t>(i) << m.memo_shift, &x, &dx)) continue;
+    m.BaseT(x, &m.memo_T[i], &m.memo_dT[i]);
+    m.BaseK(x, &m.memo_K[i], &m.memo_dK[i]);
+  }
+}
+
+StabilityCounter::~StabilityCounter() = default;
+bool StabilityCounter::ok() const { return impl_->ok; }
+const std::string& StabilityCounter::message() const { return impl_->message; }
+int StabilityCounter::base_unstable() const { return impl_->z0; }
+int StabilityCounter::base_states() const { return impl_->states; }
+const LoopPlant& StabilityCounter::plant() const { return impl_->plant; }
+
+int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+                    double tolerance) {
+  std::vector<StateSpace> series;
+  for (const ControllerBlocks& c : k) {
+    if (c.empty()) throw std::invalid_argument("EigenvalueCount: an empty controller chain");
+    StateSpace g = c.front();
+    for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
+    series.push_back(std::move(g));
+  }
+  Eigen::MatrixXd A, B;
+  CloseAtControllers(plant, series, &A, &B);
+  const GeneralEigenResult e = GeneralEigen(A, false, false);
+  if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
+  int n = 0;
+  for (long i = 0; i < e.values.size(); ++i) {
+    const cd l = ContinuousPole(e.values(i), plant.T);
+    if (l.real() > tolerance * std::abs(l)) ++n;
+  }
+  return n;
+}
+
+StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) const {
+  const Impl& m = *impl_;
+  StabilityCount out;
+  if (!m.ok) {
+    out.reason = m.message;
+    return out;
+  }
+  if (static_cast<int>(k.size()) != m.na) {
+    out.reason = fmt::format("{} controllers for {} axes", k.size(), m.na);
+    return out;
+  }
+  const int na = m.na;
+  const double tol = m.opt.unstable_tolerance;
+  for (const ControllerBlocks& c : k)
+    if (c.empty() || !BlocksFit(c)) {
+      out.reason = fmt::format(
+          "a controller chain that is empty or has a block of more than {} states", kMaxBlock);
+      return out;
+    }
+  // Distinct chains (axes with the same controller share the evaluations).
+  std::vector<Chain> chains;
+  std::vector<int> which(na);
+  std::vector<int> first;
+  int zk = 0;
+  for (int j = 0; j < na; ++j) {
+    which[j] = -1;
+    for (size_t c = 0; c < first.size(); ++c)
+      if (SameBlocks(k[j], k[first[c]])) which[j] = static_cast<int>(c);
+    if (which[j] < 0) {
+      which[j] = static_cast<int>(chains.size());
+      first.push_back(j);
+      Chain ch;
+      for (const StateSpace& b : k[j]) ch.blocks.emplace_back(b);
+      chains.push_back(std::move(ch));
+    }
+    std::vector<cd> poles;
+    for (const StateSpace& b : k[j]) BlockPoles(b, &poles);
+    for (const cd p : poles) {
+      const cd l = ContinuousPole(p, m.T);
+      if (l.real() > tol * std::abs(l)) ++zk;
+      if (std::abs(l.real()) <= m.opt.resolution * std::abs(l)) {
+        out.reason = fmt::format("a controller pole on the stability boundary ({:.6g} Hz)",
+                                 l.imag() / (2.0 * kPi));
+        out.at_hz = l.imag() / (2.0 * kPi);
+        return out;
+      }
+    }
+  }
+
+  struct Val {
+    cd f = 1.0, g = 0.0;
+    double hz = 0.0;
+  };
+  int points = 0;
+  double min_abs = std::numeric_limits<double>::infinity();
+  std::vector<cd> kv(chains.size()), dkv(chains.size());
+  const auto eval = [&](std::uint64_t idx, Val* v) -> bool {
+    ++points;
+    cd x, dxdt;
+    if (!m.Point(idx, &x, &dxdt)) {  // s = infinity: T0 = 0
+      *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity()};
+      return true;
+    }
+    v->hz = m.FrequencyHz(x);
+    Eigen::VectorXcd Tl, dTl, K0l, dK0l;
+    const Eigen::VectorXcd *Tv, *dTv, *K0, *dK0;
+    const std::uint64_t mask = (std::uint64_t{1} << m.memo_shift) - 1;
+    if ((idx & mask) == 0) {
+      const size_t i = static_cast<size_t>(idx >> m.memo_shift);
+      Tv = &m.memo_T[i];
+      dTv = &m.memo_dT[i];
+      K0 = &m.memo_K[i];
+      dK0 = &m.memo_dK[i];
+    } else {
+      m.BaseT(x, &Tl, &dTl);
+      m.BaseK(x, &K0l, &dK0l);
+      Tv = &Tl;
+      dTv = &dTl;
+      K0 = &K0l;
+      dK0 = &dK0l;
+    }
+    for (size_t c = 0; c < chains.size(); ++c) chains[c].Eval(x, &kv[c], &dkv[c]);
+    cd M[kMaxAxes * kMaxAxes], Mp[kMaxAxes * kMaxAxes];
+    for (int j = 0; j < na; ++j) {
+      const cd dk = kv[which[j]] - (*K0)(j);
+      const cd ddk = dkv[which[j]] - (*dK0)(j);
+      for (int i = 0; i < na; ++i) {
+        const cd t = (*Tv)(i + na * j), dt = (*dTv)(i + na * j);
+        M[i + na * j] = (i == j ? 1.0 : 0.0) - t * dk;
+        Mp[i + na * j] = -(dt * dk + t * ddk);
+      }
+    }
+    cd tr;
+    DetAndTrace(na, M, Mp, &v->f, &tr);
+    v->g = tr * dxdt;
+    min_abs = std::min(min_abs, std::abs(v->f));
+    return std::isfinite(v->f.real()) && std::isfinite(v->f.imag()) && std::isfinite(v->g.real()) &&
+           std::isfinite(v->g.imag());
+  };
+
+  double delta = 0.0;
+  std::string why;
+  double why_hz = 0.0;
+  // Accepts [a, b] or halves it; false when the evidence fails.
+  const std::function<bool(std::uint64_t, const Val&, std::uint64_t, const Val&)> interval =
+      [&](std::uint64_t a, const Val& va, std::uint64_t b, const Val& vb) -> bool {
+    const double h = std::ldexp(static_cast<double>(b - a), -kTop);
+    const cd q = vb.f * std::conj(va.f);  // arg and modulus of f_b / f_a
+    const cd dl(0.5 * std::log(std::norm(vb.f) / std::norm(va.f)), std::atan2(q.imag(), q.real()));
+    const cd pred = 0.5 * h * (va.g + vb.g);
+    if (h * std::max(std::abs(va.g), std::abs(vb.g)) <= m.opt.max_step &&
+        std::abs(dl - pred) <= m.opt.consistency) {
+      delta += dl.imag();
+      return true;
+    }
+    const double tm = std::ldexp(static_cast<double>(a + (b - a) / 2), -kTop);
+    // The interval's width relative to its distance from the contour's start
+    // (w = 0, z = 1): below the resolution a root is too close to tell.
+    double rel = h / std::max(tm, 1e-300);
+    if (m.T <= 0) {
+      const double phi = 0.5 * kPi * tm;
+      rel = h * 0.5 * kPi / (std::sin(phi) * std::cos(phi));
+    }
+    if ((b - a) < 2 || rel < m.opt.resolution || points >= m.opt.max_points) {
+      why = points >= m.opt.max_points
+                ? fmt::format("more than {} contour points", m.opt.max_points)
+                : "a root or pole of the loop within the resolution of the stability boundary";
+      why_hz = std::isfinite(va.hz) ? va.hz : vb.hz;
+      return false;
+    }
+    const std::uint64_t c = a + (b - a) / 2;
+    Val vc;
+    if (!eval(c, &vc) || std::abs(vc.f) < m.opt.min_abs) {
+      why = "the return difference vanishes on the stability boundary";
+      why_hz = vc.hz;
+      return false;
+    }
+    return interval(a, va, c, vc) && interval(c, vc, b, vb);
+  };
+  const std::uint64_t step = kOne >> m.opt.initial_level;
+  Val va;
+  bool good = eval(0, &va) && std::abs(va.f) >= m.opt.min_abs;
+  if (!good) {
+    why = "the return difference vanishes at zero frequency";
+  }
+  for (std::uint64_t a = 0; good && a < kOne; a += step) {
+    Val vb;
+    if (!eval(a + step, &vb) || std::abs(vb.f) < m.opt.min_abs) {
+      why = "the return difference vanishes on the stability boundary";
+      why_hz = vb.hz;
+      good = false;
+      break;
+    }
+    good = interval(a, va, a + step, vb);
+    va = vb;
+  }
+  out.points = points;
+  out.min_abs = min_abs;
+  out.winding = delta / kPi;
+  if (!good) {
+    out.reason = why;
+    out.at_hz = why_hz;
+    return out;
+  }
+  const double w = delta / kPi;
+  const long r = std::lround(w);
+  if (std::abs(w - static_cast<double>(r)) > 0.05) {
+    out.reason = fmt::format("the winding {:.3f} is not an integer", w);
+    return out;
+  }
+  const long z = m.z0 + zk - m.zk0 - r;
+  if (z < 0) {
+    out.reason =
+        fmt::format("a negative count ({}: base {}, controllers {} against {}, winding {})", z,
+                    m.z0, zk, m.zk0, r);
+    return out;
+  }
+  out.certified = true;
+  out.unstable = static_cast<int>(z);
+  return out;
+}
+
+std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolver& solver,
+                                                       const std::vector<ControllerSpec>& specs,
+                                                       double omega) {
+  std::vector<ControllerBlocks> out;
+  for (const ControllerSpec& c : specs) {
+    ControllerBlocks blocks;
+    const std::vector<ControllerBlock> chain =
+        solver.sampled() ? DiscreteChain(c, omega)
+                         : ControllerChain(DelayModelController(c), omega);
+    for (const ControllerBlock& b : chain) blocks.push_back(b.system);
+    out.push_back(std::move(blocks));
+  }
+  return out;
+}
+
+}  // namespace ambsynth

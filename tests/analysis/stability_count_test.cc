@@ -1,0 +1,140 @@
+// The certified root count (analysis/stability_count.h) on the analytic rig
+// of tests/testutil/amb_rig.h, against the eigenvalues (dgeevx) of the same
+// analysed loop: an independent method on the same model.
+#include "ambsynth/analysis/stability_count.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "ambsynth/linalg/dense_eigen.h"
+#include "testutil/amb_rig.h"
+
+namespace ambsynth {
+namespace {
+
+using ::ambsynth::testing::MakeRig;
+using ::ambsynth::testing::Rig;
+using ::ambsynth::testing::RigModel;
+using cd = std::complex<double>;
+
+Rig RigWith(bool digital) {
+  Rig r = MakeRig();
+  if (digital) {
+    for (auto& c : r.def.controllers) {
+      c.digital.sample_rate_hz = 10e3;
+      c.digital.computation_delay = 30e-6;
+    }
+    r.def.bearings[0].amplifier.delay = 20e-6;
+  }
+  return r;
+}
+
+StabilityCountOptions Options(const ClosedLoopModalSolver& solver) {
+  StabilityCountOptions o;
+  o.w_ref = 2 * 3.14159265358979323846 * solver.band_hz();
+  return o;
+}
+
+// Over a grid of gains from unstable (no P against the negative stiffness, no
+// D) through stable to unstable again (high D), the count is certified and
+// equals the number of unstable eigenvalues, on the continuous loop and on
+// the exact sampled-data loop.
+TEST(StabilityCount, RigCountEqualsTheUnstableEigenvalues) {
+  for (const bool digital : {false, true}) {
+    const Rig r = RigWith(digital);
+    const RotorModel model(RigModel(r));
+    const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+    ASSERT_TRUE(solver.ok()) << solver.message();
+    ASSERT_EQ(solver.sampled(), digital);
+    const LoopPlant plant = solver.Plant(0.0);
+    const StabilityCounter counter(plant, AnalysedControllerBlocks(solver, r.def.controllers, 0.0),
+                                   Options(solver));
+    ASSERT_TRUE(counter.ok()) << counter.message();
+    int stable = 0, unstable = 0;
+    for (double kp : {0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0, 20.0, 40.0})
+      for (double kd : {0.0, 0.0005, 0.002, 0.004, 0.01, 0.03}) {
+        std::vector<ControllerSpec> specs = r.def.controllers;
+        for (auto& c : specs) {
+          c.kp = kp;
+          c.kd = kd;
+        }
+        if (kp == 0.0 && kd == 0.0) continue;  // CheckController: no P, I or D
+        const auto k = AnalysedControllerBlocks(solver, specs, 0.0);
+        const StabilityCount c = counter.Count(k);
+        const int ref = EigenvalueCount(plant, k);
+        ASSERT_TRUE(c.certified) << "digital " << digital << " kp " << kp << " kd " << kd << ": "
+                                 << c.reason;
+        EXPECT_EQ(c.unstable, ref)
+            << "digital " << digital << " kp " << kp << " kd " << kd << " winding " << c.winding;
+        (ref == 0 ? stable : unstable)++;
+      }
+    // Both verdicts occur, and the unstable counts reach beyond one root pair.
+    EXPECT_GT(stable, 5) << digital;
+    EXPECT_GT(unstable, 5) << digital;
+  }
+}
+
+// The base design itself counts its own eigenvalues (f = 1 on the contour).
+TEST(StabilityCount, TheBaseCountsItsOwnEigenvalues) {
+  const Rig r = RigWith(true);
+  const RotorModel model(RigModel(r));
+  const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+  std::vector<ControllerSpec> specs = r.def.controllers;
+  for (auto& c : specs) c.kp = 0.5;  // below the negative stiffness: one real root per axis
+  const auto k = AnalysedControllerBlocks(solver, specs, 0.0);
+  const LoopPlant plant = solver.Plant(0.0);
+  const StabilityCounter counter(plant, k, Options(solver));
+  ASSERT_TRUE(counter.ok()) << counter.message();
+  EXPECT_EQ(counter.base_unstable(), EigenvalueCount(plant, k));
+  EXPECT_EQ(counter.base_unstable(), 2);
+  const StabilityCount c = counter.Count(k);
+  ASSERT_TRUE(c.certified) << c.reason;
+  EXPECT_EQ(c.unstable, 2);
+  EXPECT_NEAR(c.winding, 0.0, 1e-12);
+}
+
+// The plant closed by the controllers is the analysed loop: the same
+// eigenvalues as Analysed (continuous: the kStates reduction; sampled data:
+// the sampled kOpen plant with its delay lines and the Tustin chains).
+TEST(StabilityCount, ThePlantClosedByTheControllersIsTheAnalysedLoop) {
+  for (const bool digital : {false, true}) {
+    const Rig r = RigWith(digital);
+    const RotorModel model(RigModel(r));
+    const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+    Eigen::MatrixXd A, B;
+    CloseAtControllers(solver.Plant(0.0), solver.Controllers(r.def.controllers, 0.0), &A, &B);
+    const AnalysedLoop an = solver.Analysed(0.0);
+    ASSERT_EQ(A.rows(), an.A.rows());
+    const Eigen::VectorXcd a = GeneralEigen(A, false).values, b = GeneralEigen(an.A, false).values;
+    std::vector<bool> used(b.size(), false);
+    for (long i = 0; i < a.size(); ++i) {
+      long best = -1;
+      for (long j = 0; j < b.size(); ++j)
+        if (!used[j] && (best < 0 || std::abs(a(i) - b(j)) < std::abs(a(i) - b(best)))) best = j;
+      used[best] = true;
+      EXPECT_NEAR(std::abs(a(i) - b(best)), 0.0, 1e-9 * std::max(1.0, std::abs(a(i))))
+          << "digital " << digital << " eigenvalue " << a(i);
+    }
+  }
+}
+
+// A controller pole on the boundary (a pure integrator, s = 0, appended to
+// each chain as 1 + 1/s) leaves the count uncertified, with the reason,
+// rather than counted either way.
+TEST(StabilityCount, APoleOnTheBoundaryIsNotCounted) {
+  const Rig r = RigWith(false);
+  const RotorModel model(RigModel(r));
+  const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+  const StabilityCounter counter(
+      solver.Plant(0.0), AnalysedControllerBlocks(solver, r.def.controllers, 0.0), Options(solver));
+  std::vector<ControllerBlocks> k = AnalysedControllerBlocks(solver, r.def.controllers, 0.0);
+  const Eigen::MatrixXd one = Eigen::MatrixXd::Ones(1, 1);
+  for (auto& chain : k) chain.push_back(StateSpace{Eigen::MatrixXd::Zero(1, 1), one, one, one});
+  const StabilityCount c = counter.Count(k);
+  EXPECT_FALSE(c.certified);
+  EXPECT_NE(c.reason.find("stability boundary"), std::string::npos) << c.reason;
+}
+
+}  // namespace
+}  // namespace ambsynth
