@@ -8,3 +8,32 @@ bash scripts/setup.sh
 ./build/tests/bench_closed_loop --benchmark_counters_tabular=true "$@"
 ./build/tests/bench_harmonic --benchmark_counters_tabular=true "$@"
 ./build/tests/bench_sweep --benchmark_counters_tabular=true "$@"
+# One closed-loop verdict after a controller change, a geometry change and
+# with nothing cached, against dense dgeevx of the full matrix (speedup_min:
+# target >= 1000 after a controller change, >= 50 after a geometry change;
+# ratio_to_solve <= 1 for an isolated design).
+OPENBLAS_NUM_THREADS=1 ./build/tests/bench_verdict --benchmark_counters_tabular=true "$@"
+# The seed's whole root-locus search (24,786 verdicts) in wall time, against
+# the eigen verdict on a 6 x 6 share of the same grid measured in this run
+# (per verdict). Target: under 30 s on an idle 2-core machine.
+out=$(mktemp -d)
+t0=$(date +%s.%N)
+./build/ambsynth run studies/flywheel_rootlocus.yaml --out "$out/scan" --jobs 2 > /dev/null
+t1=$(date +%s.%N)
+./build/ambsynth run studies/flywheel_rootlocus.yaml --out "$out/eigen" --jobs 2 \
+  --set analyses.closed_loop.verdict=eigen --set sweep.variables.kp.points=6 \
+  --set sweep.variables.kd.points=6 > /dev/null
+t2=$(date +%s.%N)
+python3 - "$t0" "$t1" "$t2" <<'PY'
+import sys
+t0, t1, t2 = map(float, sys.argv[1:])
+scan, eigen = t1 - t0, t2 - t1
+print(f"rootlocus scan: 24786 verdicts in {scan:.1f} s wall (target < 30 s); "
+      f"eigen verdicts: {eigen / 216 * 1e3:.1f} ms per verdict, counted: "
+      f"{scan / 24786 * 1e3:.2f} ms per verdict, ratio {eigen / 216 / (scan / 24786):.0f}x")
+PY
+rm -rf "$out"
+# Counted verdicts against the full model: 500 Latin-hypercube designs, 50
+# pairs either side of the stability boundary, 100 with random actuator
+# geometry (about 12 minutes on one core); prints the mismatches (must be 0).
+OPENBLAS_NUM_THREADS=1 ./build/tests/verdict_agreement 500 50 100

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <unordered_map>
 
 #include "ambsynth/control/controller.h"
 #include "ambsynth/control/digital.h"
@@ -89,6 +90,8 @@ struct Block {
   double D = 0.0;
   cd a1 = 0.0, cb1 = 0.0;  // n == 1
   cd a[4], b[2], c[2];     // n == 2
+  bool diagonal = false;
+  std::vector<cd> da, dr;  // diagonal: poles and residues
 
   explicit Block(const StateSpace& g)
       : n(g.states()),
@@ -104,6 +107,14 @@ struct Block {
       a[0] = g.A(0, 0), a[1] = g.A(0, 1), a[2] = g.A(1, 0), a[3] = g.A(1, 1);
       b[0] = g.B(0, 0), b[1] = g.B(1, 0), c[0] = g.C(0, 0), c[1] = g.C(0, 1);
     }
+    // A diagonal A (parallel first-order terms, the P + I + D block): the sum
+    // of its terms, C_i B_i / (x - A_ii).
+    diagonal = n > 2 && g.A.isDiagonal(0.0);
+    if (diagonal)
+      for (int i = 0; i < n; ++i) {
+        da.push_back(g.A(i, i));
+        dr.push_back(g.C(0, i) * g.B(i, 0));
+      }
   }
   void Eval(cd x, cd* g, cd* dg) const {
     if (n == 0) {
@@ -125,6 +136,17 @@ struct Block {
       const cd w0 = (m11 * v0 - m01 * v1) * inv, w1 = (m00 * v1 - m10 * v0) * inv;
       *g = c[0] * v0 + c[1] * v1 + D;
       *dg = -(c[0] * w0 + c[1] * w1);
+      return;
+    }
+    if (diagonal) {
+      cd gv = D, dgv = 0.0;
+      for (size_t i = 0; i < da.size(); ++i) {
+        const cd r = Inv(x - da[i]);
+        gv += dr[i] * r;
+        dgv -= dr[i] * r * r;
+      }
+      *g = gv;
+      *dg = dgv;
       return;
     }
     // Gaussian elimination with partial pivoting on [x I - A | B], then
@@ -178,9 +200,10 @@ struct Block {
 // A chain of blocks in series: K = prod G_b, K' by the product rule.
 struct Chain {
   std::vector<Block> blocks;
-  void Eval(cd x, cd* k, cd* dk) const {
+  void Eval(cd x, cd* k, cd* dk, size_t from = 0) const {
     cd p = 1.0, dp = 0.0;
-    for (const Block& b : blocks) {
+    for (size_t i = from; i < blocks.size(); ++i) {
+      const Block& b = blocks[i];
       cd g, dg;
       b.Eval(x, &g, &dg);
       dp = dp * g + p * dg;
@@ -248,9 +271,16 @@ struct StabilityCounter::Impl {
   Eigen::VectorXcd poles;     // kept base poles
   Eigen::MatrixXcd residues;  // kept x (na * na), column-major T entries
   std::vector<Chain> base;    // per axis
+  std::vector<ControllerBlocks> base_blocks;
   // Base values at the memo points.
   int memo_shift = 0;
   std::vector<Eigen::VectorXcd> memo_T, memo_dT, memo_K, memo_dK;
+  // And at the first points of every finer level (t = k 2^-L, k < 64): the
+  // slow modes (an integrator's) sit within 1e-6 of the contour's start.
+  struct Entry {
+    Eigen::VectorXcd T, dT, K, dK;
+  };
+  std::unordered_map<std::uint64_t, Entry> memo_start;
 
   // Contour point of parameter index idx: x and dx/dt.
   bool Point(std::uint64_t idx, cd* x, cd* dxdt) const {
@@ -276,10 +306,20 @@ struct StabilityCounter::Impl {
     *Tv = residues.transpose() * c;
     *dTv = -(residues.transpose() * c.cwiseProduct(c));
   }
+  // K0 of every axis (entries 0..na-1) and the series after its first block
+  // (na..2na-1; a design that changes only that block, the P + I + D, shares it).
   void BaseK(cd x, Eigen::VectorXcd* K, Eigen::VectorXcd* dK) const {
-    K->resize(na);
-    dK->resize(na);
-    for (int j = 0; j < na; ++j) base[j].Eval(x, &(*K)(j), &(*dK)(j));
+    K->resize(2 * na);
+    dK->resize(2 * na);
+    for (int j = 0; j < na; ++j) {
+      cd s, ds, g, dg;
+      base[j].Eval(x, &s, &ds, 1);
+      base[j].blocks.front().Eval(x, &g, &dg);
+      (*K)(j) = g * s;
+      (*dK)(j) = dg * s + g * ds;
+      (*K)(na + j) = s;
+      (*dK)(na + j) = ds;
+    }
   }
 };
 
@@ -318,6 +358,7 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
     for (const StateSpace& b : c) ch.blocks.emplace_back(b);
     m.base.push_back(std::move(ch));
   }
+  m.base_blocks = base;
   Eigen::MatrixXd A0, Binj;
   CloseAtControllers(plant, series, &A0, &Binj);
   const int n = static_cast<int>(A0.rows()), np = static_cast<int>(plant.A.rows());
@@ -404,6 +445,15 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
     m.BaseT(x, &m.memo_T[i], &m.memo_dT[i]);
     m.BaseK(x, &m.memo_K[i], &m.memo_dK[i]);
   }
+  for (int level = m.opt.memo_level + 1; level <= 50; ++level)
+    for (std::uint64_t k = 1; k < 64; k += 2) {
+      const std::uint64_t idx = k << (kTop - level);
+      cd x, dx;
+      if (!m.Point(idx, &x, &dx)) continue;
+      Impl::Entry& entry = m.memo_start[idx];
+      m.BaseT(x, &entry.T, &entry.dT);
+      m.BaseK(x, &entry.K, &entry.dK);
+    }
 }
 
 StabilityCounter::~StabilityCounter() = default;
@@ -457,6 +507,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   std::vector<Chain> chains;
   std::vector<int> which(na);
   std::vector<int> first;
+  std::vector<int> zk_of;  // unstable poles per distinct chain
   int zk = 0;
   for (int j = 0; j < na; ++j) {
     which[j] = -1;
@@ -469,11 +520,16 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
       for (const StateSpace& b : k[j]) ch.blocks.emplace_back(b);
       chains.push_back(std::move(ch));
     }
+    if (first[which[j]] != j) {  // the same chain as an earlier axis
+      zk += zk_of[which[j]];
+      continue;
+    }
     std::vector<cd> poles;
     for (const StateSpace& b : k[j]) BlockPoles(b, &poles);
+    zk_of.push_back(0);
     for (const cd p : poles) {
       const cd l = ContinuousPole(p, m.T);
-      if (l.real() > tol * std::abs(l)) ++zk;
+      if (l.real() > tol * std::abs(l)) ++zk_of.back();
       if (std::abs(l.real()) <= m.opt.resolution * std::abs(l)) {
         out.reason = fmt::format("a controller pole on the stability boundary ({:.6g} Hz)",
                                  l.imag() / (2.0 * kPi));
@@ -481,20 +537,32 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
         return out;
       }
     }
+    zk += zk_of.back();
   }
 
+  // A chain whose blocks after the first are the base's on every axis it
+  // serves needs only that first block per point (the series is kept).
+  std::vector<char> tail_shared(chains.size(), 1);
+  for (int j = 0; j < na; ++j) {
+    const ControllerBlocks& a = k[j];
+    const ControllerBlocks& b = m.base_blocks[j];
+    tail_shared[which[j]] &= static_cast<char>(
+        a.size() == b.size() && SameBlocks(ControllerBlocks(a.begin() + 1, a.end()),
+                                           ControllerBlocks(b.begin() + 1, b.end())));
+  }
   struct Val {
-    cd f = 1.0, g = 0.0;
+    cd f = 1.0, g = 0.0;  // f and d log f / dt
     double hz = 0.0;
+    double mag = 1.0;  // |f|
   };
-  int points = 0;
+  int points = 0, fresh = 0;
   double min_abs = std::numeric_limits<double>::infinity();
   std::vector<cd> kv(chains.size()), dkv(chains.size());
   const auto eval = [&](std::uint64_t idx, Val* v) -> bool {
     ++points;
     cd x, dxdt;
     if (!m.Point(idx, &x, &dxdt)) {  // s = infinity: T0 = 0
-      *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity()};
+      *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity(), 1.0};
       return true;
     }
     v->hz = m.FrequencyHz(x);
@@ -507,7 +575,13 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
       dTv = &m.memo_dT[i];
       K0 = &m.memo_K[i];
       dK0 = &m.memo_dK[i];
+    } else if (const auto it = m.memo_start.find(idx); it != m.memo_start.end()) {
+      Tv = &it->second.T;
+      dTv = &it->second.dT;
+      K0 = &it->second.K;
+      dK0 = &it->second.dK;
     } else {
+      ++fresh;
       m.BaseT(x, &Tl, &dTl);
       m.BaseK(x, &K0l, &dK0l);
       Tv = &Tl;
@@ -515,11 +589,21 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
       K0 = &K0l;
       dK0 = &dK0l;
     }
-    for (size_t c = 0; c < chains.size(); ++c) chains[c].Eval(x, &kv[c], &dkv[c]);
+    for (size_t c = 0; c < chains.size(); ++c)
+      if (tail_shared[c])
+        chains[c].blocks.front().Eval(x, &kv[c], &dkv[c]);  // the first block alone
+      else
+        chains[c].Eval(x, &kv[c], &dkv[c]);
     cd M[kMaxAxes * kMaxAxes], Mp[kMaxAxes * kMaxAxes];
     for (int j = 0; j < na; ++j) {
-      const cd dk = kv[which[j]] - (*K0)(j);
-      const cd ddk = dkv[which[j]] - (*dK0)(j);
+      cd kj = kv[which[j]], dkj = dkv[which[j]];
+      if (tail_shared[which[j]]) {
+        const cd sj = (*K0)(na + j), dsj = (*dK0)(na + j);
+        dkj = dkj * sj + kj * dsj;
+        kj *= sj;
+      }
+      const cd dk = kj - (*K0)(j);
+      const cd ddk = dkj - (*dK0)(j);
       for (int i = 0; i < na; ++i) {
         const cd t = (*Tv)(i + na * j), dt = (*dTv)(i + na * j);
         M[i + na * j] = (i == j ? 1.0 : 0.0) - t * dk;
@@ -528,8 +612,9 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     }
     cd tr;
     DetAndTrace(na, M, Mp, &v->f, &tr);
+    v->mag = std::abs(v->f);
+    min_abs = std::min(min_abs, v->mag);
     v->g = tr * dxdt;
-    min_abs = std::min(min_abs, std::abs(v->f));
     return std::isfinite(v->f.real()) && std::isfinite(v->f.imag()) && std::isfinite(v->g.real()) &&
            std::isfinite(v->g.imag());
   };
@@ -566,7 +651,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     }
     const std::uint64_t c = a + (b - a) / 2;
     Val vc;
-    if (!eval(c, &vc) || std::abs(vc.f) < m.opt.min_abs) {
+    if (!eval(c, &vc) || vc.mag < m.opt.min_abs) {
       why = "the return difference vanishes on the stability boundary";
       why_hz = vc.hz;
       return false;
@@ -575,13 +660,13 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   };
   const std::uint64_t step = kOne >> m.opt.initial_level;
   Val va;
-  bool good = eval(0, &va) && std::abs(va.f) >= m.opt.min_abs;
+  bool good = eval(0, &va) && va.mag >= m.opt.min_abs;
   if (!good) {
     why = "the return difference vanishes at zero frequency";
   }
   for (std::uint64_t a = 0; good && a < kOne; a += step) {
     Val vb;
-    if (!eval(a + step, &vb) || std::abs(vb.f) < m.opt.min_abs) {
+    if (!eval(a + step, &vb) || vb.mag < m.opt.min_abs) {
       why = "the return difference vanishes on the stability boundary";
       why_hz = vb.hz;
       good = false;
@@ -591,6 +676,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     va = vb;
   }
   out.points = points;
+  out.fresh_points = fresh;
   out.min_abs = min_abs;
   out.winding = delta / kPi;
   if (!good) {
@@ -598,6 +684,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     out.at_hz = why_hz;
     return out;
   }
+  out.winding = delta / kPi;
   const double w = delta / kPi;
   const long r = std::lround(w);
   if (std::abs(w - static_cast<double>(r)) > 0.05) {
@@ -616,11 +703,56 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   return out;
 }
 
+namespace {
+
+// Field-by-field equality of two controller specs (axes that share one are
+// realised once). A field added to the specs must be compared here: the sizes
+// below (x86-64, the supported platform) fail the build until it is.
+static_assert(sizeof(void*) != 8 || (sizeof(ControllerSpec) == 176 && sizeof(LeadSpec) == 48 &&
+                                     sizeof(NotchSpec) == 80 && sizeof(DigitalSpec) == 40),
+              "SameSpec: a controller spec changed; compare its new fields");
+bool SameSpec(const ControllerSpec& a, const ControllerSpec& b) {
+  const auto same_lead = [](const LeadSpec& x, const LeadSpec& y) {
+    return x.z0 == y.z0 && x.p0 == y.p0 && x.kld == y.kld && x.centre == y.centre &&
+           x.gain == y.gain && x.gain_as == y.gain_as;
+  };
+  const auto same_notch = [](const NotchSpec& x, const NotchSpec& y) {
+    return x.name == y.name && x.tracking == y.tracking && x.centre == y.centre &&
+           x.harmonic == y.harmonic && x.q == y.q && x.on_from == y.on_from && x.on_to == y.on_to;
+  };
+  if (a.kp != b.kp || a.tau_p != b.tau_p || a.kd != b.kd || a.tau_d != b.tau_d ||
+      a.kint != b.kint || a.tau_int != b.tau_int || a.lowpass != b.lowpass ||
+      a.lowpass_order != b.lowpass_order || a.delay != b.delay || a.delay_order != b.delay_order ||
+      a.min_tracking_frequency != b.min_tracking_frequency || a.leads.size() != b.leads.size() ||
+      a.notches.size() != b.notches.size())
+    return false;
+  const DigitalSpec &x = a.digital, &y = b.digital;
+  if (x.sample_rate_hz != y.sample_rate_hz || x.computation_delay != y.computation_delay ||
+      x.prewarp != y.prewarp || x.anti_alias_hz != y.anti_alias_hz ||
+      x.anti_alias_order != y.anti_alias_order)
+    return false;
+  for (size_t i = 0; i < a.leads.size(); ++i)
+    if (!same_lead(a.leads[i], b.leads[i])) return false;
+  for (size_t i = 0; i < a.notches.size(); ++i)
+    if (!same_notch(a.notches[i], b.notches[i])) return false;
+  return true;
+}
+
+}  // namespace
+
 std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolver& solver,
                                                        const std::vector<ControllerSpec>& specs,
                                                        double omega) {
   std::vector<ControllerBlocks> out;
-  for (const ControllerSpec& c : specs) {
+  for (size_t j = 0; j < specs.size(); ++j) {
+    const ControllerSpec& c = specs[j];
+    bool reused = false;
+    for (size_t i = 0; i < j && !reused; ++i)
+      if (SameSpec(specs[i], c)) {
+        out.push_back(out[i]);
+        reused = true;
+      }
+    if (reused) continue;
     ControllerBlocks blocks;
     const std::vector<ControllerBlock> chain =
         solver.sampled() ? DiscreteChain(c, omega)

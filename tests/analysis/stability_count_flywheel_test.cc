@@ -12,25 +12,13 @@
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
 #include "testutil/testutil.h"
+#include "testutil/verdict_reference.h"
 
 namespace ambsynth {
 namespace {
 
 using cd = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
-
-// Unstable eigenvalues of the full assembled loop (dense dgeevx).
-int FullModelCount(ClosedLoopDefinition def, const std::vector<ControllerSpec>& specs, double omega,
-                   double tol = 1e-9) {
-  def.controllers = specs;
-  const Eigen::MatrixXd A =
-      Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(def, omega))).A);
-  const GeneralEigenResult e = GeneralEigen(A, false);
-  int n = 0;
-  for (long i = 0; i < e.values.size(); ++i)
-    if (e.values(i).real() > tol * std::abs(e.values(i))) ++n;
-  return n;
-}
 
 TEST(StabilityCountFlywheel, SeedRangeAgreesWithTheEigenvalues) {
   const Study study = LoadStudy(testing::SourcePath("studies/flywheel_rootlocus.yaml"));
@@ -74,54 +62,33 @@ TEST(StabilityCountFlywheel, SeedRangeAgreesWithTheEigenvalues) {
   EXPECT_LT(unstable, total);
 }
 
+// A CI-sized share of the benchmark's set (tests/benchmarks/verdict_agreement.cc):
+// Latin-hypercube designs over the seed's range, pairs 0.5 % either side of
+// the stability boundary, and designs with random actuator geometry (turns,
+// bias). The reference: the full model's eigenvalues (dense dgeevx).
 TEST(StabilityCountFlywheel, CountedVerdictsAgreeWithTheFullModel) {
-  const Study study = LoadStudy(testing::SourcePath("studies/flywheel_rootlocus.yaml"),
-                                {"numerics.sampled_data=delay_model"});
-  ClosedLoopSetup setup = MakeClosedLoopSetup(study);
-  const ClosedLoopModalSolver solver(*setup.model, setup.def, setup.basis_K,
-                                     MakeClosedLoopOptions(study));
-  ASSERT_TRUE(solver.ok());
-  ASSERT_FALSE(solver.sampled());
-  std::mt19937 rng(11);
-  const int n = 24;
-  // A Latin hypercube over Kp 0-80, Kd 0-0.05 s, speed 0-20,000 rpm.
-  std::vector<std::vector<double>> u(3, std::vector<double>(n));
-  for (auto& col : u) {
-    for (int i = 0; i < n; ++i)
-      col[i] = (i + std::uniform_real_distribution<double>(0.0, 1.0)(rng)) / n;
-    std::shuffle(col.begin(), col.end(), rng);
-  }
-  int mismatches = 0, unstable = 0;
-  for (int i = 0; i < n; ++i) {
-    const double kp = 80.0 * u[0][i], kd = 0.05 * u[1][i], w = RpmToRadPerSec(20000.0 * u[2][i]);
-    std::vector<ControllerSpec> specs = setup.def.controllers;
-    for (auto& s : specs) {
-      s.kp = kp;
-      s.kd = kd;
-    }
-    const auto k = AnalysedControllerBlocks(solver, specs, w);
-    int counted[2] = {0, 0};
-    for (int level = 0; level < 2; ++level) {
-      const int m = level == 0 ? solver.retained_modes() : solver.check_modes();
-      StabilityCountOptions o;
-      o.w_ref = 2 * kPi * solver.band_hz();
-      const StabilityCounter counter(solver.Plant(w, m),
-                                     AnalysedControllerBlocks(solver, setup.def.controllers, w), o);
-      const StabilityCount c = counter.Count(k);
-      counted[level] = c.certified ? c.unstable : EigenvalueCount(counter.plant(), k);
-    }
-    const bool stable = counted[0] == 0 && counted[1] == 0;
-    const int full = FullModelCount(setup.def, specs, w);
-    if (full > 0) ++unstable;
-    if (stable != (full == 0)) {
+  testing::VerdictReference ref(testing::SourcePath("studies/flywheel_rootlocus.yaml"));
+  std::vector<testing::VerdictCase> cases =
+      testing::VerdictReference::LatinHypercube(10, 11, false);
+  for (const auto& c : ref.BoundaryCases(3, 0.005, 5)) cases.push_back(c);
+  for (const auto& c : testing::VerdictReference::LatinHypercube(5, 13, true)) cases.push_back(c);
+  int mismatches = 0, unstable = 0, boundary = 0;
+  for (const auto& c : cases) {
+    const testing::VerdictOutcome o = ref.Check(c);
+    if (o.full > 0) ++unstable;
+    if (std::string(c.kind) == "boundary") ++boundary;
+    if (o.counted_stable != (o.full == 0)) {
       ++mismatches;
-      ADD_FAILURE() << "kp " << kp << ", kd " << kd << ", " << RadPerSecToRpm(w) << " rpm: counted "
-                    << counted[0] << "/" << counted[1] << ", full " << full;
+      ADD_FAILURE() << c.kind << ": kp " << c.kp << ", kd " << c.kd << ", " << c.rpm
+                    << " rpm, turns x" << c.turns << ", bias x" << c.bias << ": counted "
+                    << o.counted[0] << "/" << o.counted[1] << ", full " << o.full;
     }
   }
-  std::printf("full-model comparison: %d designs, %d unstable, %d mismatches\n", n, unstable,
-              mismatches);
   EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(boundary, 6);
+  // Both verdicts occur (the boundary pairs give at least three stable ones).
+  EXPECT_GT(unstable, 3);
+  EXPECT_LT(unstable, static_cast<int>(cases.size()) - 3);
 }
 
 }  // namespace

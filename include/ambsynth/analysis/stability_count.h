@@ -55,7 +55,7 @@ struct StabilityCountOptions {
   double unstable_tolerance = 1e-9;  ///< as ClosedLoopModalOptions (for Z0 and Zk)
   int initial_level = 5;             ///< 2^7 intervals to start with
   int memo_level = 14;               ///< base values kept at 2^14 + 1 points (8 MB at 4 axes)
-  double max_step = 0.6;             ///< rad: h |d log f / dt| per interval
+  double max_step = 0.8;             ///< rad: h |d log f / dt| per interval
   double consistency = 0.05;         ///< |log(f_b / f_a) - trapezoid|
   double resolution = 1e-7;          ///< shortest interval relative to its parameter
   double min_abs = 1e-13;            ///< |f| below: a root on the contour
@@ -70,6 +70,7 @@ struct StabilityCount {
   int unstable = 0;      ///< roots outside the stability region (when certified)
   std::string reason;    ///< why it is not certified
   int points = 0;        ///< contour evaluations (base values reused included)
+  int fresh_points = 0;  ///< of which the base loop's transfer was not kept (computed anew)
   double winding = 0.0;  ///< Delta / pi
   double min_abs = 0.0;  ///< min |f| on the contour
   double at_hz = 0.0;    ///< where the evidence failed (Hz), when not certified

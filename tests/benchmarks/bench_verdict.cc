@@ -1,0 +1,189 @@
+// Benchmark: one closed-loop verdict of the flywheel root-locus loop
+// (studies/flywheel_rootlocus.yaml: the flagship's model and digital
+// controller, the exact sampled-data loop at 107 + 133 modes) at 20,000 rpm,
+// against a dense dgeevx (eigenvalues only) of the assembled full closed-loop
+// matrix (the continuous delay model, about 1250 states) measured in the same
+// run (min of 3):
+//   - ControllerChange: the certified root count (analysis/stability_count.h)
+//     of 200 Latin-hypercube designs over Kp 0-80, Kd 0-0.05 s against a
+//     base design at the speed (the counters built once, as a sweep caches
+//     them); a verdict counts the retained level and, when that is stable,
+//     the check level. Counter speedup = dense time / verdict time.
+//   - GeometryChange: designs that change the actuators' turns and bias
+//     current: the basis, the plant and the verdict (eigenvalues of the
+//     analysed loop, as the counted path decides a plant's first design).
+//   - Isolated: a design with nothing cached: the counted path's verdict
+//     against today's full Solve (eigenvectors, residuals, loop gains).
+// Repeats report min and median of the per-design mean; BLAS one thread.
+//
+//   build/tests/bench_verdict --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <random>
+
+#include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/analysis/stability_count.h"
+#include "ambsynth/core/units.h"
+#include "ambsynth/linalg/dense_eigen.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+
+namespace {
+
+using namespace ambsynth;
+constexpr double kPi = 3.14159265358979323846;
+
+double SecondsOf(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Fixture {
+  Study study = LoadStudy(std::string(AMBSYNTH_SOURCE_DIR) + "/studies/flywheel_rootlocus.yaml");
+  ClosedLoopSetup setup = MakeClosedLoopSetup(study);
+  ClosedLoopModalOptions options = MakeClosedLoopOptions(study);
+  double w = RpmToRadPerSec(20000.0);
+  double dense_s = 1e300;
+  int dense_states = 0;
+  std::vector<std::pair<double, double>> designs;  // (kp, kd)
+  Fixture() {
+    const Eigen::MatrixXd dense =
+        Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(setup.def, w))).A);
+    dense_states = static_cast<int>(dense.rows());
+    for (int i = 0; i < 3; ++i)
+      dense_s = std::min(dense_s, SecondsOf([&] {
+                           benchmark::DoNotOptimize(GeneralEigen(dense, false).values.data());
+                         }));
+    std::mt19937 rng(2026);
+    const int n = 200;
+    std::vector<double> a(n), b(n);
+    for (int i = 0; i < n; ++i) {
+      a[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+      b[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+    }
+    std::shuffle(b.begin(), b.end(), rng);
+    for (int i = 0; i < n; ++i) designs.emplace_back(80.0 * a[i], 0.05 * b[i]);
+  }
+  std::vector<ControllerSpec> Specs(double kp, double kd) const {
+    std::vector<ControllerSpec> s = setup.def.controllers;
+    for (auto& c : s) {
+      c.kp = kp;
+      c.kd = kd;
+    }
+    return s;
+  }
+};
+
+Fixture& Shared() {
+  static Fixture f;
+  return f;
+}
+
+void BM_Verdict_ControllerChange(benchmark::State& state) {
+  Fixture& f = Shared();
+  const ClosedLoopModalSolver solver(*f.setup.model, f.setup.def, f.setup.basis_K, f.options);
+  StabilityCountOptions co;
+  co.w_ref = 2 * kPi * solver.band_hz();
+  const auto base = AnalysedControllerBlocks(solver, f.setup.def.controllers, f.w);
+  const StabilityCounter retained(solver.Plant(f.w, solver.retained_modes()), base, co);
+  const StabilityCounter check(solver.Plant(f.w, solver.check_modes()), base, co);
+  std::vector<double> per;
+  int uncertified = 0, unstable = 0;
+  long points = 0, fresh = 0;
+  for (auto _ : state) {
+    uncertified = unstable = 0;
+    points = fresh = 0;
+    per.push_back(SecondsOf([&] {
+                    for (const auto& [kp, kd] : f.designs) {
+                      const auto k = AnalysedControllerBlocks(solver, f.Specs(kp, kd), f.w);
+                      StabilityCount c = retained.Count(k);
+                      points += c.points;
+                      fresh += c.fresh_points;
+                      if (c.certified && c.unstable == 0) {
+                        c = check.Count(k);
+                        points += c.points;
+                        fresh += c.fresh_points;
+                      }
+                      if (!c.certified) ++uncertified;
+                      if (c.unstable > 0) ++unstable;
+                    }
+                  }) /
+                  static_cast<double>(f.designs.size()));
+  }
+  const double best = *std::min_element(per.begin(), per.end()), med = Median(per);
+  state.counters["dense_states"] = f.dense_states;
+  state.counters["dense_ms"] = 1e3 * f.dense_s;
+  state.counters["verdict_ms_min"] = 1e3 * best;
+  state.counters["verdict_ms_median"] = 1e3 * med;
+  state.counters["speedup_min"] = f.dense_s / med;  // the slower (median) verdict
+  state.counters["speedup_best"] = f.dense_s / best;
+  state.counters["points_per_verdict"] = static_cast<double>(points) / f.designs.size();
+  state.counters["fresh_per_verdict"] = static_cast<double>(fresh) / f.designs.size();
+  state.counters["unstable"] = unstable;
+  state.counters["uncertified"] = uncertified;
+}
+BENCHMARK(BM_Verdict_ControllerChange)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_Verdict_GeometryChange(benchmark::State& state) {
+  Fixture& f = Shared();
+  AnalysisCache cache;
+  std::vector<double> per;
+  const int n = 6;
+  for (auto _ : state) {
+    per.push_back(SecondsOf([&] {
+                    for (int i = 0; i < n; ++i) {
+                      Study st = f.study;
+                      for (auto& b : st.bearings) {
+                        b.actuator.turns = static_cast<int>(b.actuator.turns * (0.9 + 0.04 * i));
+                        b.actuator.bias_current *= 1.1 - 0.035 * i;
+                      }
+                      const ClosedLoopSetup s = MakeClosedLoopSetup(st, &cache);
+                      const ClosedLoopModalSolver solver(*s.model, s.def, s.basis_K, f.options);
+                      const auto k = AnalysedControllerBlocks(solver, s.def.controllers, f.w);
+                      int z = EigenvalueCount(solver.Plant(f.w, solver.retained_modes()), k);
+                      if (z == 0) z = EigenvalueCount(solver.Plant(f.w, solver.check_modes()), k);
+                      benchmark::DoNotOptimize(z);
+                    }
+                  }) /
+                  n);
+  }
+  const double med = Median(per);
+  state.counters["dense_ms"] = 1e3 * f.dense_s;
+  state.counters["verdict_ms_min"] = 1e3 * *std::min_element(per.begin(), per.end());
+  state.counters["verdict_ms_median"] = 1e3 * med;
+  state.counters["speedup_min"] = f.dense_s / med;
+}
+BENCHMARK(BM_Verdict_GeometryChange)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_Verdict_Isolated(benchmark::State& state) {
+  Fixture& f = Shared();
+  std::vector<double> today, counted;
+  for (auto _ : state) {
+    const ClosedLoopModalSolver solver(*f.setup.model, f.setup.def, f.setup.basis_K, f.options);
+    today.push_back(
+        SecondsOf([&] { benchmark::DoNotOptimize(solver.Solve(f.w).stability.stable); }));
+    counted.push_back(SecondsOf([&] {
+      const auto k = AnalysedControllerBlocks(solver, f.setup.def.controllers, f.w);
+      int z = EigenvalueCount(solver.Plant(f.w, solver.retained_modes()), k);
+      if (z == 0) z = EigenvalueCount(solver.Plant(f.w, solver.check_modes()), k);
+      benchmark::DoNotOptimize(z);
+    }));
+  }
+  state.counters["solve_ms_median"] = 1e3 * Median(today);
+  state.counters["counted_ms_median"] = 1e3 * Median(counted);
+  state.counters["ratio_to_solve"] = Median(counted) / Median(today);  // <= 1: no slower
+}
+BENCHMARK(BM_Verdict_Isolated)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,182 @@
+// The counted verdict (analysis/stability_count.h) against the full model:
+// dense dgeevx (eigenvalues only) of the assembled first-order loop, on the
+// continuous delay model of studies/flywheel_rootlocus.yaml (the model a dense
+// full-matrix reference exists for; measured on the flywheel it agrees with
+// the full modal model to 5.5e-7). Shared by
+// tests/analysis/stability_count_flywheel_test.cc (a CI-sized set) and
+// tests/benchmarks/verdict_agreement.cc (the full set of the benchmark).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ambsynth/analysis/stability_count.h"
+#include "ambsynth/core/units.h"
+#include "ambsynth/linalg/dense_eigen.h"
+#include "ambsynth/study/runner.h"
+#include "ambsynth/study/study_config.h"
+
+namespace ambsynth::testing {
+
+struct VerdictCase {
+  double kp = 0.0, kd = 0.0, rpm = 0.0;
+  double turns = 1.0, bias = 1.0;  ///< scale of each actuator's turns and bias current
+  const char* kind = "lhs";
+};
+
+struct VerdictOutcome {
+  int counted[2] = {0, 0};  ///< unstable roots at the retained and the check level
+  bool counted_stable = true, certified = true;
+  int full = 0;  ///< unstable eigenvalues of the full model
+};
+
+class VerdictReference {
+ public:
+  explicit VerdictReference(const std::string& study_path)
+      : study_(LoadStudy(study_path, {"numerics.sampled_data=delay_model"})) {}
+
+  /// Unstable roots of `c` counted at both levels against the study's own
+  /// controllers at that speed (the sweep's path once the plant is cached);
+  /// an uncertified count falls back to the eigenvalues of that loop.
+  VerdictOutcome Counted(const VerdictCase& c) {
+    Loop& loop = LoopOf(c);
+    const double w = RpmToRadPerSec(c.rpm);
+    std::vector<ControllerSpec> specs = loop.setup.def.controllers;
+    for (auto& s : specs) {
+      s.kp = c.kp;
+      s.kd = c.kd;
+    }
+    const auto k = AnalysedControllerBlocks(*loop.solver, specs, w);
+    VerdictOutcome out;
+    for (int level = 0; level < 2; ++level) {
+      const StabilityCounter& counter = CounterOf(loop, w, level);
+      const StabilityCount r = counter.Count(k);
+      out.certified &= r.certified;
+      out.counted[level] = r.certified ? r.unstable : EigenvalueCount(counter.plant(), k);
+    }
+    out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
+    return out;
+  }
+
+  /// And the full model's unstable eigenvalues.
+  VerdictOutcome Check(const VerdictCase& c) {
+    VerdictOutcome out = Counted(c);
+    Loop& loop = LoopOf(c);
+    ClosedLoopDefinition def = loop.setup.def;
+    for (auto& s : def.controllers) {
+      s.kp = c.kp;
+      s.kd = c.kd;
+    }
+    const double w = RpmToRadPerSec(c.rpm);
+    const Eigen::MatrixXd A =
+        Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(def, w))).A);
+    const GeneralEigenResult e = GeneralEigen(A, false);
+    for (long i = 0; i < e.values.size(); ++i)
+      if (e.values(i).real() > 1e-9 * std::abs(e.values(i))) ++out.full;
+    return out;
+  }
+
+  /// Designs within `rel` of the stability boundary: Kp bisected (counted
+  /// verdict, 1e-4 relative) between a stable and an unstable gain at
+  /// random Kd and speed, then Kp (1 - rel) and (1 + rel).
+  std::vector<VerdictCase> BoundaryCases(int pairs, double rel, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ukd(0.0008, 0.004), urpm(0.0, 20000.0);
+    std::vector<VerdictCase> out;
+    for (int tries = 0; static_cast<int>(out.size()) < 2 * pairs && tries < 20 * pairs; ++tries) {
+      VerdictCase lo{8.0, ukd(rng), urpm(rng)}, hi = lo;
+      hi.kp = 80.0;
+      if (!Counted(lo).counted_stable || Counted(hi).counted_stable) continue;
+      while (hi.kp - lo.kp > 1e-4 * hi.kp) {
+        VerdictCase mid = lo;
+        mid.kp = 0.5 * (lo.kp + hi.kp);
+        (Counted(mid).counted_stable ? lo : hi) = mid;
+      }
+      for (double f : {1.0 - rel, 1.0 + rel}) {
+        VerdictCase c = lo;
+        c.kp = lo.kp * f;
+        c.kind = "boundary";
+        out.push_back(c);
+      }
+    }
+    return out;
+  }
+
+  static std::vector<VerdictCase> LatinHypercube(int n, unsigned seed, bool geometry) {
+    std::mt19937 rng(seed);
+    const int dims = geometry ? 5 : 3;
+    std::vector<std::vector<double>> u(dims, std::vector<double>(n));
+    for (auto& col : u) {
+      for (int i = 0; i < n; ++i)
+        col[i] = (i + std::uniform_real_distribution<double>(0.0, 1.0)(rng)) / n;
+      std::shuffle(col.begin(), col.end(), rng);
+    }
+    std::vector<VerdictCase> out;
+    for (int i = 0; i < n; ++i) {
+      VerdictCase c;
+      if (geometry) {  // near the stable region, turns and bias +-15 %
+        c.kp = 4.0 + 14.0 * u[0][i];
+        c.kd = 0.0005 + 0.004 * u[1][i];
+        c.turns = 0.85 + 0.3 * u[3][i];
+        c.bias = 0.85 + 0.3 * u[4][i];
+        c.kind = "geometry";
+      } else {
+        c.kp = 80.0 * u[0][i];
+        c.kd = 0.05 * u[1][i];
+      }
+      c.rpm = 20000.0 * u[2][i];
+      out.push_back(c);
+    }
+    return out;
+  }
+
+ private:
+  struct Loop {
+    Study study;
+    ClosedLoopSetup setup;
+    std::unique_ptr<ClosedLoopModalSolver> solver;
+    std::map<std::pair<double, int>, std::unique_ptr<StabilityCounter>> counters;
+  };
+  Loop& LoopOf(const VerdictCase& c) {
+    const auto key = std::make_pair(c.turns, c.bias);
+    auto it = loops_.find(key);
+    if (it != loops_.end()) return *it->second;
+    auto loop = std::make_unique<Loop>();
+    loop->study = study_;
+    for (auto& b : loop->study.bearings) {
+      b.actuator.turns = static_cast<int>(std::lround(b.actuator.turns * c.turns));
+      b.actuator.bias_current *= c.bias;
+    }
+    loop->setup = MakeClosedLoopSetup(loop->study);
+    loop->solver = std::make_unique<ClosedLoopModalSolver>(*loop->setup.model, loop->setup.def,
+                                                           loop->setup.basis_K,
+                                                           MakeClosedLoopOptions(loop->study));
+    if (loops_.size() > 8) loops_.clear();
+    return *(loops_[key] = std::move(loop));
+  }
+  StabilityCounter& CounterOf(Loop& loop, double w, int level) {
+    if (loop.counters.size() > 16 && !loop.counters.count({w, level}))
+      loop.counters.clear();  // about 8 MB each
+    auto& slot = loop.counters[{w, level}];
+    if (!slot) {
+      const int m = level == 0 ? loop.solver->retained_modes() : loop.solver->check_modes();
+      StabilityCountOptions o;
+      o.w_ref = 2 * 3.14159265358979323846 * loop.solver->band_hz();
+      slot = std::make_unique<StabilityCounter>(
+          loop.solver->Plant(w, m),
+          AnalysedControllerBlocks(*loop.solver, loop.setup.def.controllers, w), o);
+    }
+    return *slot;
+  }
+
+  Study study_;
+  std::map<std::pair<double, double>, std::unique_ptr<Loop>> loops_;
+};
+
+}  // namespace ambsynth::testing
