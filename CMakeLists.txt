@@ -23,6 +23,8 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+# Spectra (header-only): sparse shift-invert Lanczos for large models' bases.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h REQUIRED)
 find_path(LAPACKE_INCLUDE_DIR lapacke.h PATHS /usr/include /usr/include/x86_64-linux-gnu REQUIRED)
 find_library(LAPACKE_LIB lapacke REQUIRED)
 find_library(OPENBLAS_LIB openblas REQUIRED)
@@ -127,7 +129,7 @@ set_source_files_properties(src/analysis/stability_count.cc PROPERTIES COMPILE_O
 target_include_directories(ambsynth_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${AMBSYNTH_GENERATED_DIR} ${LAPACKE_INCLUDE_DIR}
-          ${SUITESPARSE_INCLUDE_DIR})
+          ${SUITESPARSE_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(ambsynth_core
   PUBLIC Eigen3::Eigen fmt::fmt
   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json

@@ -19,6 +19,9 @@ PACKAGES=(
   libnlopt-dev coinor-libipopt-dev libceres-dev
   # The time_simulation analysis integrates the closed loop with CVODE.
   libsundials-dev
+  # Sparse shift-invert Lanczos (header-only) for the modal basis of large
+  # models (analysis/modal.h).
+  libspectra-dev
   # The browser test of the HTML reports (CTest report_browser): headless
   # Chromium driven by the npm package playwright-core (tests/browser).
   chromium

@@ -19,7 +19,11 @@
 # stability_count.h): one eigen-decomposition per speed and level, then about
 # 150-700 evaluations of a 4 x 4 determinant per candidate instead of an
 # eigen-solve; a count whose evidence is not conclusive falls back to the
-# eigenvalues of the same loop (none did in this scan). The modal basis then
+# eigenvalues of the same loop (none did in this scan). The counts equal the
+# eigenvalues of the same reduced loop on every design tested; within 0.5 % of
+# the stability boundary the reduced model itself can disagree with the full
+# model (README "Counted verdicts": 8 of 100 such designs, a 1.22 kHz mode
+# the truncation moves across the axis). The modal basis then
 # uses the bearings' Ks as its nominal stiffness, so every candidate shares the
 # per-speed plant. There are no eigenvalues: stability_map.csv leaves
 # spectral_abscissa_per_s and min_damping_ratio empty, and unstable_modes_max

@@ -112,6 +112,13 @@ add_test(NAME nightly_script
                  $<TARGET_FILE:ambsynth>)
 set_tests_properties(nightly_script PROPERTIES TIMEOUT 300 LABELS integration)
 
+# A generated 20,380-DOF model through the sparse modal basis
+# (tests/scripts/large_model_test.sh).
+add_test(NAME large_model
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/large_model_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:ambsynth>)
+set_tests_properties(large_model PROPERTIES TIMEOUT 300 LABELS integration)
+
 # The flagship's verdict checked by an independent tool: SciPy's eigenvalues of
 # the exported analysed model (tests/scripts/export_scipy_test.sh).
 add_test(NAME export_scipy

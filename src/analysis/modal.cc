@@ -1,5 +1,8 @@
 #include "ambsynth/analysis/modal.h"
 
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/MatOp/SymShiftInvert.h>
+#include <Spectra/SymGEigsShiftSolver.h>
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
@@ -198,6 +201,73 @@ ModalSolver::ModalSolver(const RotorModel& model, const ModalOptions& options,
 
 ModalSolver::~ModalSolver() = default;
 
+bool ModalSolver::SparseLowestModes(const SparseMatrixD& Ksym, long* computed, double band_top) {
+  using Op = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
+  using BOp = Spectra::SparseSymMatProd<double>;
+  const long nf = Mf_.rows();
+  const long cap = std::min<long>(nf - 1, kSparseModes);
+  long nev = std::min<long>(cap, 60);
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  for (;;) {
+    Op op(Ksym, Mf_);
+    BOp bop(Mf_);
+    const long ncv = std::min<long>(nf, std::max<long>(2 * nev + 1, nev + 40));
+    Spectra::SymGEigsShiftSolver<Op, BOp, Spectra::GEigsMode::ShiftInvert> eigs(op, bop, nev, ncv,
+                                                                                -shift_);
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12, Spectra::SortRule::SmallestAlge);
+    if (eigs.info() != Spectra::CompInfo::Successful) {
+      ok_ = false;
+      message_ = fmt::format(
+          "modal basis failed: shift-invert Lanczos for the {} lowest modes "
+          "did not converge",
+          nev);
+      return false;
+    }
+    values = eigs.eigenvalues();
+    vectors = eigs.eigenvectors();
+    // Enough when the modes reach 5x the band with room for the retention
+    // rule's count there (plus the finer levels' quarter): else estimate the
+    // count from the density so far (a beam's N(w) ~ sqrt(w), taken as
+    // linear to err high) and solve once more.
+    const double top = values.maxCoeff();
+    long wide = 0, in_band = 0;
+    for (long i = 0; i < values.size(); ++i) {
+      if (values(i) <= 25.0 * band_top * band_top) ++wide;
+      if (values(i) <= band_top * band_top) ++in_band;
+    }
+    const long retained = std::min<long>(400, std::max(wide, in_band + 4));
+    const long needed = std::min<long>(cap, retained + std::max<long>(8, retained / 4) + 4);
+    if (nev >= cap ||
+        (std::isfinite(band_top) && top > 25.0 * band_top * band_top && nev >= needed))
+      break;
+    if (!std::isfinite(band_top)) {  // no band: the rule keeps 400
+      nev = cap;
+      continue;
+    }
+    const double reach = std::sqrt(std::max(top, 1e-300)) / (5.0 * band_top);  // < 1: short
+    const long estimate =
+        top > 25.0 * band_top * band_top
+            ? needed
+            : static_cast<long>(std::ceil(1.25 * static_cast<double>(nev) / std::max(reach, 0.05)));
+    nev = std::min(cap, std::max({nev + 20, needed, estimate}));
+  }
+  std::vector<long> order(static_cast<size_t>(values.size()));
+  std::iota(order.begin(), order.end(), 0L);
+  std::sort(order.begin(), order.end(), [&](long a, long b) { return values(a) < values(b); });
+  omega2_.resize(nev);
+  phi_.resize(nf, nev);
+  for (long k = 0; k < nev; ++k) {
+    const Eigen::VectorXd v = vectors.col(order[static_cast<size_t>(k)]);
+    const double vmv = v.dot(Mf_ * v);
+    phi_.col(k) = v / std::sqrt(vmv);
+    omega2_(k) = v.dot(Ksym * v) / vmv;  // the Rayleigh quotient, O(eps) relative
+  }
+  *computed = nev;
+  return true;
+}
+
 void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full,
                         const SparseMatrixD& Kc_full) {
   {
@@ -229,43 +299,54 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   // is positive definite (K may be indefinite with negative stiffnesses).
   // The basis is that of the symmetric part of K; a non-symmetric remainder
   // (cross-coupled bearing stiffness) is projected like C and G.
-  const Eigen::MatrixXd Md = Eigen::MatrixXd(Mf_);
   const SparseMatrixD Kt = SparseMatrixD(Kf_.transpose());
   const SparseMatrixD Ksym = 0.5 * (Kf_ + Kt);
   const SparseMatrixD Kskew = 0.5 * (Kf_ - Kt);
-  const Eigen::MatrixXd Kd = Eigen::MatrixXd(Ksym);
   const double base_shift = options_.shift > 0 ? options_.shift : std::pow(2.0 * kPi * 10.0, 2);
   shift_ = base_shift;
-  SymmetricEigenResult eig;
-  for (int attempt = 0; attempt < 40; ++attempt) {
-    Eigen::MatrixXd Ks = Kd + shift_ * Md;
-    eig = SymmetricGeneralizedEigen(Md, Ks);
-    if (eig.info == 0) break;
-    shift_ *= 4.0;
-  }
-  if (eig.info != 0) {
-    ok_ = false;
-    message_ = fmt::format("modal basis failed (LAPACK dsygvd info {}): is M positive definite?",
-                           eig.info);
-    return;
-  }
-  // mu ascending -> omega^2 descending; reverse to ascending frequency.
-  omega2_.resize(nf);
-  phi_.resize(nf, nf);
-  const double mu_max = eig.values(nf - 1);
-  for (long k = 0; k < nf; ++k) {
-    const long src = nf - 1 - k;
-    const double mu = eig.values(src);
-    const Eigen::VectorXd v = eig.vectors.col(src);
-    const double vmv = v.dot(Mf_ * v);
-    phi_.col(k) = v / std::sqrt(vmv);
-    if (mu > 1e-8 * mu_max) {
-      // Accurate for the low modes: relative error ~ eps * mu_max / mu.
-      omega2_(k) = 1.0 / mu - shift_;
-    } else {
-      // Modes far above the shift lose digits in mu; their Rayleigh quotient
-      // is accurate to O(eps) relative there.
-      omega2_(k) = v.dot(Ksym * v) / vmv;
+  const double band_top = options_.max_frequency_hz > 0 ? 2.0 * kPi * options_.max_frequency_hz
+                                                        : std::numeric_limits<double>::infinity();
+  long computed = nf;  // basis modes at hand (all of them on the dense path)
+  if (nf > kSparseModalDofs) {
+    // Large models: the lowest modes only, by shift-invert Lanczos on the
+    // sparse pencil (Spectra; sparse LU of K - sigma M at sigma = -shift,
+    // below every mode), as many as the retention rule below and the finer
+    // levels can ask for (modes up to 30x the band, at most kSparseModes).
+    if (!SparseLowestModes(Ksym, &computed, band_top)) return;
+  } else {
+    const Eigen::MatrixXd Md = Eigen::MatrixXd(Mf_);
+    const Eigen::MatrixXd Kd = Eigen::MatrixXd(Ksym);
+    SymmetricEigenResult eig;
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      Eigen::MatrixXd Ks = Kd + shift_ * Md;
+      eig = SymmetricGeneralizedEigen(Md, Ks);
+      if (eig.info == 0) break;
+      shift_ *= 4.0;
+    }
+    if (eig.info != 0) {
+      ok_ = false;
+      message_ = fmt::format("modal basis failed (LAPACK dsygvd info {}): is M positive definite?",
+                             eig.info);
+      return;
+    }
+    // mu ascending -> omega^2 descending; reverse to ascending frequency.
+    omega2_.resize(nf);
+    phi_.resize(nf, nf);
+    const double mu_max = eig.values(nf - 1);
+    for (long k = 0; k < nf; ++k) {
+      const long src = nf - 1 - k;
+      const double mu = eig.values(src);
+      const Eigen::VectorXd v = eig.vectors.col(src);
+      const double vmv = v.dot(Mf_ * v);
+      phi_.col(k) = v / std::sqrt(vmv);
+      if (mu > 1e-8 * mu_max) {
+        // Accurate for the low modes: relative error ~ eps * mu_max / mu.
+        omega2_(k) = 1.0 / mu - shift_;
+      } else {
+        // Modes far above the shift lose digits in mu; their Rayleigh quotient
+        // is accurate to O(eps) relative there.
+        omega2_(k) = v.dot(Ksym * v) / vmv;
+      }
     }
   }
 
@@ -274,34 +355,34 @@ void ModalSolver::Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full
   // sigma). Below 1e-6 sigma (0.01 Hz for the default shift) omega^2 is set to
   // zero, so that the reduced problem keeps exact rigid-body modes.
   const double zero2 = 1e-6 * base_shift;
-  for (long k = 0; k < nf; ++k)
+  for (long k = 0; k < computed; ++k)
     if (std::abs(omega2_(k)) <= zero2) omega2_(k) = 0.0;
 
   // Retained modes.
-  const double band_w = options_.max_frequency_hz > 0 ? 2.0 * kPi * options_.max_frequency_hz
-                                                      : std::numeric_limits<double>::infinity();
+  const double band_w = band_top;
+  const long nb = computed;  // the basis modes at hand
   int in_band = 0;
-  for (long k = 0; k < nf; ++k)
+  for (long k = 0; k < nb; ++k)
     if (omega2_(k) <= band_w * band_w) ++in_band;
   if (options_.modes > 0) {
-    n_ = static_cast<int>(std::min<long>(options_.modes, nf));
+    n_ = static_cast<int>(std::min<long>(options_.modes, nb));
   } else if (std::isinf(band_w)) {
-    n_ = static_cast<int>(std::min<long>(nf, 400));
+    n_ = static_cast<int>(std::min<long>(nb, 400));
   } else {
     // All modes up to 5x the band, and at least 4 beyond the band if they lie
     // below 30x the band (modes far above only worsen the scaling).
     int wide = 0, far = 0;
-    for (long k = 0; k < nf; ++k) {
+    for (long k = 0; k < nb; ++k) {
       if (omega2_(k) <= 25.0 * band_w * band_w) ++wide;
       if (omega2_(k) <= 900.0 * band_w * band_w) ++far;
     }
     n_ = static_cast<int>(
-        std::min<long>({nf, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
-    n_ = std::max(n_, std::min(in_band, static_cast<int>(nf)));
+        std::min<long>({nb, 400L, std::max<long>(wide, std::min(in_band + 4, far))}));
+    n_ = std::max(n_, std::min(in_band, static_cast<int>(nb)));
   }
   // The largest level Solve enlarges to when an eigenpair fails to refine.
   n_max_ = static_cast<int>(
-      std::min<long>(nf, std::max<long>(n_, std::min<long>(400, std::max(4 * n_, n_ + 24)))));
+      std::min<long>(nb, std::max<long>(n_, std::min<long>(400, std::max(4 * n_, n_ + 24)))));
   if (options_.check_modes > 0) {
     n_check_ = std::min(options_.check_modes, n_);
   } else {

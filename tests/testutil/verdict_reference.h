@@ -38,8 +38,8 @@ struct VerdictOutcome {
 
 class VerdictReference {
  public:
-  explicit VerdictReference(const std::string& study_path)
-      : study_(LoadStudy(study_path, {"numerics.sampled_data=delay_model"})) {}
+  explicit VerdictReference(const std::string& study_path, std::vector<std::string> overrides = {})
+      : study_(LoadStudy(study_path, Overrides(std::move(overrides)))) {}
 
   /// Unstable roots of `c` counted at both levels against the study's own
   /// controllers at that speed (the sweep's path once the plant is cached);
@@ -62,6 +62,19 @@ class VerdictReference {
     }
     out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
     return out;
+  }
+
+  /// The unstable eigenvalues of the reduced loop at the retained level.
+  int ReducedEigenvalueCount(const VerdictCase& c) {
+    Loop& loop = LoopOf(c);
+    const double w = RpmToRadPerSec(c.rpm);
+    std::vector<ControllerSpec> specs = loop.setup.def.controllers;
+    for (auto& s : specs) {
+      s.kp = c.kp;
+      s.kd = c.kd;
+    }
+    return EigenvalueCount(CounterOf(loop, w, 0).plant(),
+                           AnalysedControllerBlocks(*loop.solver, specs, w));
   }
 
   /// And the full model's unstable eigenvalues.
@@ -137,6 +150,10 @@ class VerdictReference {
   }
 
  private:
+  static std::vector<std::string> Overrides(std::vector<std::string> o) {
+    o.insert(o.begin(), "numerics.sampled_data=delay_model");
+    return o;
+  }
   struct Loop {
     Study study;
     ClosedLoopSetup setup;

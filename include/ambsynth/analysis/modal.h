@@ -72,6 +72,13 @@
 
 namespace ambsynth {
 
+/// Models with more free DOFs than this compute their basis by sparse
+/// shift-invert Lanczos (Spectra) instead of a dense dsygvd of the whole
+/// pencil: only the lowest modes, up to kSparseModes of them (the retention
+/// rule keeps at most 400 and its finer levels at most about 500).
+inline constexpr long kSparseModalDofs = 3000;
+inline constexpr long kSparseModes = 520;
+
 enum class Whirl { kForward, kBackward, kMixed };
 std::string ToString(Whirl w);
 
@@ -192,6 +199,7 @@ class ModalSolver {
   Eigen::VectorXcd ReducedEigenvalues(double omega, int m) const;
 
  private:
+  bool SparseLowestModes(const SparseMatrixD& Ksym, long* computed, double band_top);
   void Build(const SparseMatrixD& K_full, const SparseMatrixD& C_full,
              const SparseMatrixD& Kc_full);
   /// The reduced first-order matrix with the first m basis modes (and S).
