@@ -582,6 +582,7 @@ json StabilityMap(const CsvTable& t) {
   const int nv = std::min(2, sc);
   std::map<std::pair<double, double>, std::pair<double, double>> worst;
   std::set<double> xs, ys;
+  bool counted = false;
   for (size_t r = 0; r < t.rows.size(); ++r) {
     const double x = rundir::Round(t.Num(r, 0), 10);
     const double y = nv > 1 ? rundir::Round(t.Num(r, 1), 10) : 0.0;
@@ -589,7 +590,10 @@ json StabilityMap(const CsvTable& t) {
     const double z = t.Num(r, zc);
     // A counted verdict (no eigenvalues): -1 stable, +1 unstable, so that the
     // contour at 0 still outlines the stable region.
-    if (!std::isfinite(a) && vc >= 0) a = t.Str(r, vc) == "true" ? -1.0 : 1.0;
+    if (!std::isfinite(a) && vc >= 0) {
+      a = t.Str(r, vc) == "true" ? -1.0 : 1.0;
+      counted = true;
+    }
     xs.insert(x);
     ys.insert(y);
     auto it = worst.find({x, y});
@@ -598,6 +602,7 @@ json StabilityMap(const CsvTable& t) {
     else
       it->second = {std::max(it->second.first, a), std::min(it->second.second, z)};
   }
+  d["counted"] = counted;
   d["variables"] = std::vector<std::string>(vars.begin(), vars.begin() + nv);
   d["reduced_over"] = std::vector<std::string>(vars.begin() + nv, vars.end());
   json jx = json::array(), jy = json::array();

@@ -47,12 +47,7 @@ class VerdictReference {
   VerdictOutcome Counted(const VerdictCase& c) {
     Loop& loop = LoopOf(c);
     const double w = RpmToRadPerSec(c.rpm);
-    std::vector<ControllerSpec> specs = loop.setup.def.controllers;
-    for (auto& s : specs) {
-      s.kp = c.kp;
-      s.kd = c.kd;
-    }
-    const auto k = AnalysedControllerBlocks(*loop.solver, specs, w);
+    const auto k = AnalysedControllerBlocks(*loop.solver, Specs(loop, c), w);
     VerdictOutcome out;
     for (int level = 0; level < 2; ++level) {
       const StabilityCounter& counter = CounterOf(loop, w, level);
@@ -68,13 +63,8 @@ class VerdictReference {
   int ReducedEigenvalueCount(const VerdictCase& c) {
     Loop& loop = LoopOf(c);
     const double w = RpmToRadPerSec(c.rpm);
-    std::vector<ControllerSpec> specs = loop.setup.def.controllers;
-    for (auto& s : specs) {
-      s.kp = c.kp;
-      s.kd = c.kd;
-    }
     return EigenvalueCount(CounterOf(loop, w, 0).plant(),
-                           AnalysedControllerBlocks(*loop.solver, specs, w));
+                           AnalysedControllerBlocks(*loop.solver, Specs(loop, c), w));
   }
 
   /// And the full model's unstable eigenvalues.
@@ -82,10 +72,7 @@ class VerdictReference {
     VerdictOutcome out = Counted(c);
     Loop& loop = LoopOf(c);
     ClosedLoopDefinition def = loop.setup.def;
-    for (auto& s : def.controllers) {
-      s.kp = c.kp;
-      s.kd = c.kd;
-    }
+    def.controllers = Specs(loop, c);
     const double w = RpmToRadPerSec(c.rpm);
     const Eigen::MatrixXd A =
         Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(def, w))).A);
@@ -160,6 +147,15 @@ class VerdictReference {
     std::unique_ptr<ClosedLoopModalSolver> solver;
     std::map<std::pair<double, int>, std::unique_ptr<StabilityCounter>> counters;
   };
+  // The loop's controllers with the case's gains.
+  static std::vector<ControllerSpec> Specs(const Loop& loop, const VerdictCase& c) {
+    std::vector<ControllerSpec> specs = loop.setup.def.controllers;
+    for (auto& s : specs) {
+      s.kp = c.kp;
+      s.kd = c.kd;
+    }
+    return specs;
+  }
   Loop& LoopOf(const VerdictCase& c) {
     const auto key = std::make_pair(c.turns, c.bias);
     auto it = loops_.find(key);

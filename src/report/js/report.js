@@ -183,13 +183,15 @@ function stabilityMap() {
   const m = D.stability_map;
   const vx = m.variables[0], vy = m.variables.length > 1 ? m.variables[1] : null;
   const note = m.reduced_over.length ? " (worst also over " + m.reduced_over.join(", ") + ")" : "";
+  // Counted verdicts have no eigenvalues: -1 stable at every speed, +1 not.
+  const what = m.counted ? "verdict (-1 stable, +1 unstable)" : "worst spectral abscissa (1/s)";
   if (!vy) {
     const z = m.abscissa[0];
     return [[{type: "scatter", mode: "lines+markers", x: m.x, y: z, name: "worst spectral abscissa",
               marker: {color: z.map(v => v < 0 ? "#1f77b4" : "#d62728")}}],
             base({showlegend: false, title: {text: "worst over speeds" + note},
                   xaxis: ax(vx, {type: logLike(m.x) ? "log" : "linear"}),
-                  yaxis: ax("worst spectral abscissa (1/s)", {zeroline: true, zerolinecolor: "#000"})})];
+                  yaxis: ax(what, {zeroline: true, zerolinecolor: "#000"})})];
   }
   const flat = [].concat(...m.abscissa).filter(v => v !== null);
   const lim = Math.max(Math.abs(minOf(flat)), Math.abs(maxOf(flat)), 1e-6);
@@ -198,8 +200,9 @@ function stabilityMap() {
      // Blue stable (abscissa < 0), red unstable: explicit stops, since
      // plotly's own "RdBu" runs blue to red and a reversescale flips it.
      colorscale: [[0, "#2166ac"], [0.5, "#f7f7f7"], [1, "#b2182b"]],
-     colorbar: {title: {text: "worst spectral abscissa (1/s)", side: "right"}, thickness: 14},
-     hovertemplate: vx + " = %{x:.4g}<br>" + vy + " = %{y:.4g}<br>abscissa %{z:.4g} 1/s<extra></extra>"},
+     colorbar: {title: {text: what, side: "right"}, thickness: 14},
+     hovertemplate: vx + " = %{x:.4g}<br>" + vy + " = %{y:.4g}<br>" +
+                    (m.counted ? "verdict %{z:.0f}" : "abscissa %{z:.4g} 1/s") + "<extra></extra>"},
     {type: "contour", x: m.x, y: m.y, z: m.abscissa, showscale: false, hoverinfo: "skip",
      contours: {coloring: "none", start: 0, end: 0, size: 1, showlabels: false},
      line: {color: "#000", width: 2.5}, name: "stability boundary (abscissa = 0)"}];
