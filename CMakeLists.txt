@@ -124,8 +124,9 @@ add_library(ambsynth::core ALIAS ambsynth_core)
 # The root count's inner loop multiplies and divides finite complex numbers
 # far from overflow: the textbook formulas, not the Annex G inf/NaN recovery
 # calls (src/analysis/stability_count.cc).
+# (GCC's flag; clang builds, the fuzz and sanitizer ones, keep the default).
 set_source_files_properties(src/analysis/stability_count.cc PROPERTIES COMPILE_OPTIONS
-                            "-fcx-limited-range")
+                            "$<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>")
 target_include_directories(ambsynth_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${AMBSYNTH_GENERATED_DIR} ${LAPACKE_INCLUDE_DIR}
