@@ -11,6 +11,7 @@
 
 #include "ambsynth/control/controller.h"
 #include "ambsynth/control/digital.h"
+#include "ambsynth/core/units.h"
 #include "ambsynth/linalg/dense_eigen.h"
 #include "ambsynth/system/closed_loop.h"
 
@@ -18,7 +19,6 @@ namespace ambsynth {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kTop = 60;  // contour parameters are integers at 2^-60
 constexpr std::uint64_t kOne = std::uint64_t{1} << kTop;
 constexpr int kMaxAxes = 8;
@@ -553,7 +553,6 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   struct Val {
     cd f = 1.0, g = 0.0;  // f and d log f / dt
     double hz = 0.0;
-    double mag = 1.0;  // |f|
   };
   int points = 0, fresh = 0;
   double min_abs = std::numeric_limits<double>::infinity();
@@ -562,7 +561,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     ++points;
     cd x, dxdt;
     if (!m.Point(idx, &x, &dxdt)) {  // s = infinity: T0 = 0
-      *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity(), 1.0};
+      *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity()};
       return true;
     }
     v->hz = m.FrequencyHz(x);
@@ -612,8 +611,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     }
     cd tr;
     DetAndTrace(na, M, Mp, &v->f, &tr);
-    v->mag = std::abs(v->f);
-    min_abs = std::min(min_abs, v->mag);
+    min_abs = std::min(min_abs, std::abs(v->f));
     v->g = tr * dxdt;
     return std::isfinite(v->f.real()) && std::isfinite(v->f.imag()) && std::isfinite(v->g.real()) &&
            std::isfinite(v->g.imag());
@@ -651,7 +649,7 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     }
     const std::uint64_t c = a + (b - a) / 2;
     Val vc;
-    if (!eval(c, &vc) || vc.mag < m.opt.min_abs) {
+    if (!eval(c, &vc) || std::abs(vc.f) < m.opt.min_abs) {
       why = "the return difference vanishes on the stability boundary";
       why_hz = vc.hz;
       return false;
@@ -660,13 +658,13 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   };
   const std::uint64_t step = kOne >> m.opt.initial_level;
   Val va;
-  bool good = eval(0, &va) && va.mag >= m.opt.min_abs;
+  bool good = eval(0, &va) && std::abs(va.f) >= m.opt.min_abs;
   if (!good) {
     why = "the return difference vanishes at zero frequency";
   }
   for (std::uint64_t a = 0; good && a < kOne; a += step) {
     Val vb;
-    if (!eval(a + step, &vb) || vb.mag < m.opt.min_abs) {
+    if (!eval(a + step, &vb) || std::abs(vb.f) < m.opt.min_abs) {
       why = "the return difference vanishes on the stability boundary";
       why_hz = vb.hz;
       good = false;
@@ -678,14 +676,13 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   out.points = points;
   out.fresh_points = fresh;
   out.min_abs = min_abs;
-  out.winding = delta / kPi;
+  out.winding = delta / kPi;  // so far, when the evidence failed
   if (!good) {
     out.reason = why;
     out.at_hz = why_hz;
     return out;
   }
-  out.winding = delta / kPi;
-  const double w = delta / kPi;
+  const double w = out.winding;
   const long r = std::lround(w);
   if (std::abs(w - static_cast<double>(r)) > 0.05) {
     out.reason = fmt::format("the winding {:.3f} is not an integer", w);

@@ -250,12 +250,10 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
     sp.node_j = bs.stator_node;
     for (int a = 0; a < 2; ++a) {
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
-      // verdict: count: Ks, so that the basis does not depend on the controllers.
       const double k =
-          study.closed_loop.count
-              ? -1.0
-              : act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
-      sp.k(a, a) = k > 0 ? k : act.Ks();
+          act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
+      // verdict: count: Ks, so that the basis does not depend on the controllers.
+      sp.k(a, a) = !study.closed_loop.count && k > 0 ? k : act.Ks();
     }
     nominal.push_back(sp);
   }
@@ -403,8 +401,6 @@ void RefusedModesWarning(const char* analysis, const std::vector<ModalResult>& r
 }  // namespace
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The verdict at `omega` by the certified root count at the retained and the
 // check level (the same two levels and agreement rule as the eigen verdict),
