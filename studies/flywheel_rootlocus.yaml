@@ -5,8 +5,8 @@
 # 24,786 verdicts, each over every retained mode of the exact sampled-data
 # loop, at the retained level and the finer check level.
 #
-# Run (the seed's whole search; measured 19.5-21 s wall on an idle 2-core
-# machine, 38-40 s CPU, 2026-12-22):
+# Run (the seed's whole search; measured 14-21 s wall on an idle 2-core
+# machine, 27-40 s CPU, 2026-12-22, the spread between sessions):
 #   ambsynth run studies/flywheel_rootlocus.yaml --out /tmp/rootlocus --jobs 2
 # which is the same as the issue's
 #   --set sweep.variables.kp.points=81 --set sweep.variables.kd.points=51
@@ -20,10 +20,15 @@
 # 150-700 evaluations of a 4 x 4 determinant per candidate instead of an
 # eigen-solve; a count whose evidence is not conclusive falls back to the
 # eigenvalues of the same loop (none did in this scan). The counts equal the
-# eigenvalues of the same reduced loop on every design tested; within 0.5 % of
-# the stability boundary the reduced model itself can disagree with the full
-# model (README "Counted verdicts": 8 of 100 such designs, a 1.22 kHz mode
-# the truncation moves across the axis). The modal basis then
+# eigenvalues of the same reduced loop on every design tested. Close calls:
+# a root within damping ratio 1e-3 of the boundary can be on the wrong side
+# in the reduced model (README "Counted verdicts": a 1.22 kHz mode the
+# truncation moves across the axis). On continuous loops those are decided on
+# the full model; this exact sampled-data loop has none, so its close calls
+# stay with the reduced model at two levels and a stable verdict reports them
+# (stability_map.csv `close_calls`): in the run of 2026-12-22, 33 of the 138
+# pairs stable at every speed have one, all on the stable region's edge (the
+# highest stable Kd at each Kp, and Kp 6 at Kd 0). The modal basis then
 # uses the bearings' Ks as its nominal stiffness, so every candidate shares the
 # per-speed plant. There are no eigenvalues: stability_map.csv leaves
 # spectral_abscissa_per_s and min_damping_ratio empty, and unstable_modes_max

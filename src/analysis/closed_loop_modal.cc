@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ambsynth/analysis/full_refine.h"
 #include "ambsynth/control/digital.h"
 #include "ambsynth/linalg/dense_eigen.h"
 #include "ambsynth/linalg/sampled.h"
@@ -738,15 +739,68 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
     raw.push_back(v);
   }
 
+  // Close calls (continuous loops): a mode in the verdict within
+  // kCloseCallDamping of the boundary is refined on the full model
+  // (analysis/full_refine.h) and its side taken from there; one whose
+  // refinement is not decided takes the nearest eigenvalue of the dense full
+  // model. The finer level leaves its roots in that cone to the same refined
+  // modes.
+  const bool close_calls = T <= 0;
+  int refined_unstable = 0;
+  if (close_calls) {
+    std::vector<size_t> at;
+    std::vector<cd> cone;
+    for (size_t i = 0; i < res.modes.size(); ++i)
+      if (!res.modes[i].excluded &&
+          std::abs(DampingRatioOf(res.modes[i].lambda)) <= kCloseCallDamping) {
+        at.push_back(i);
+        cone.push_back(res.modes[i].lambda);
+      }
+    if (!cone.empty()) {
+      const Descriptor d = ToDescriptor(loop);
+      const std::vector<RefinedRoot> r = RefineOnFullModel(d, cone);
+      Eigen::VectorXcd dense;
+      for (size_t j = 0; j < at.size(); ++j) {
+        Mode& md = res.modes[at[j]];
+        if (r[j].ok && r[j].decided) {
+          md.lambda = r[j].lambda;
+          md.backward_error = r[j].backward_error;
+        } else {
+          if (dense.size() == 0) {
+            const GeneralEigenResult f =
+                GeneralEigen(Eigen::MatrixXd(ToStateSpace(d).A), false, false);
+            if (f.info != 0) {
+              res.ok = false;
+              res.message = fmt::format("dgeevx failed on the full model (info {})", f.info);
+              return out;
+            }
+            dense = f.values;
+          }
+          long best = 0;
+          for (long i = 1; i < dense.size(); ++i)
+            if (std::abs(dense(i) - md.lambda) < std::abs(dense(best) - md.lambda)) best = i;
+          md.lambda = dense(best).imag() < 0 ? std::conj(dense(best)) : dense(best);
+          md.backward_error = 0.0;  // not an eigenpair of ours: the reference's value
+        }
+        const cd l = md.lambda;
+        FillModalQuantities(&md);
+        md.refined = true;
+        md.unstable = l.real() > tol * std::abs(l);
+        if (md.unstable) ++refined_unstable;
+      }
+    }
+  }
+
   // The finer level's verdict: its unstable eigenvalues, unless nearest (in
   // the analysed model's own eigenvalues) to an excluded retained mode.
   StabilityMetrics& st = out.stability;
   int check_unstable = -1;
   if (check.size() > 0) {
-    check_unstable = 0;
+    check_unstable = refined_unstable;
     for (int i = 0; i < check.size(); ++i) {
       const cd c = check(i), cs = to_s(c);
       if (cs.imag() < 0 && T <= 0) continue;  // each conjugate pair once (continuous)
+      if (close_calls && std::abs(DampingRatioOf(cs)) <= kCloseCallDamping) continue;
       if (!(cs.real() > tol * std::abs(cs))) continue;
       size_t nearest = raw.size();
       double best = std::numeric_limits<double>::infinity();
@@ -795,13 +849,14 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
       st.worst_label = md.label;
     }
     if (md.lambda.imag() > 0) st.min_logdec = std::min(st.min_logdec, md.logdec);
-    if (std::isfinite(md.convergence_change) &&
+    if (!md.refined && std::isfinite(md.convergence_change) &&
         md.convergence_change * std::abs(md.lambda) >= std::abs(md.lambda.real()))
       ++st.undecided;
     if (md.unstable) {
       ++st.unstable_modes;
       lowest_unstable = std::min(lowest_unstable, md.freq_hz);
     }
+    if (!close_calls && std::abs(md.damping_ratio) <= kCloseCallDamping) ++st.close_calls;
   }
   for (const Mode& md : res.modes)
     if (!md.excluded && !md.unstable && md.freq_hz < lowest_unstable)
@@ -811,6 +866,7 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
   st.check_unstable_modes = check_unstable >= 0 ? check_unstable : st.unstable_modes;
   st.verdict_converged = st.check_unstable_modes == st.unstable_modes;
   st.stable = st.unstable_modes == 0 && st.check_unstable_modes == 0;
+  if (!st.stable) st.close_calls = 0;  // reported for stable verdicts (as the count)
   return out;
 }
 

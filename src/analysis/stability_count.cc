@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <unordered_map>
 
 #include "ambsynth/control/controller.h"
@@ -92,6 +94,8 @@ struct Block {
   cd a[4], b[2], c[2];     // n == 2
   bool diagonal = false;
   std::vector<cd> da, dr;  // diagonal: poles and residues
+  bool poly = false;
+  std::vector<double> den, num;  // poly: monic det(x I - A) and C adj(x I - A) B + D den, x^0 first
 
   explicit Block(const StateSpace& g)
       : n(g.states()),
@@ -115,6 +119,62 @@ struct Block {
         da.push_back(g.A(i, i));
         dr.push_back(g.C(0, i) * g.B(i, 0));
       }
+    if (!diagonal && n > 2) Polynomials(g);
+  }
+  // Any other block as num / den (Faddeev-LeVerrier: exact for defective A,
+  // e.g. the digital P + I + D in companion form with a repeated roll-off),
+  // kept only when it reproduces the direct evaluation to 1e-10 at test
+  // points on and around the unit circle and the block's poles.
+  void Polynomials(const StateSpace& g) {
+    const Eigen::MatrixXd& Ar = g.A;
+    std::vector<double> cf(static_cast<size_t>(n) + 1, 0.0);  // det = sum c_k x^k, c_n = 1
+    cf[static_cast<size_t>(n)] = 1.0;
+    std::vector<double> nm(static_cast<size_t>(n) + 1, 0.0);
+    Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n);  // M_1
+    for (int k = 1; k <= n; ++k) {
+      nm[static_cast<size_t>(n - k)] = (g.C.row(0) * M * g.B.col(0))(0, 0);
+      const Eigen::MatrixXd AM = Ar * M;
+      cf[static_cast<size_t>(n - k)] = -AM.trace() / k;
+      M = AM + cf[static_cast<size_t>(n - k)] * Eigen::MatrixXd::Identity(n, n);
+    }
+    for (int k = 0; k <= n; ++k) nm[static_cast<size_t>(k)] += D * cf[static_cast<size_t>(k)];
+    den = cf;
+    num = nm;
+    double radius = 1.0;
+    for (int i = 0; i < n; ++i) radius = std::max(radius, Ar.row(i).cwiseAbs().sum());
+    for (const double r : {1.0, 0.999, 1.001, 0.3 * radius, 3.0 * radius})
+      for (const double phi : {1e-5, 1e-3, 0.05, 0.7, 1.9, 3.0}) {
+        const cd x = std::polar(r, phi);
+        cd g0, dg0, g1, dg1;
+        EvalGeneral(x, &g0, &dg0);
+        if (!EvalPoly(x, &g1, &dg1)) continue;  // near a pole: the direct path anyway
+        if (!(std::abs(g1 - g0) <= 1e-10 * std::abs(g0) + 1e-300) ||
+            !(std::abs(dg1 - dg0) <= 1e-10 * std::abs(dg0) + 1e-300)) {
+          den.clear();
+          num.clear();
+          return;
+        }
+      }
+    poly = true;
+  }
+  // False (nothing written) where det(x I - A) is ill-conditioned, near a
+  // pole (sum |c_k| |x|^k > 1e4 |det|: the rounding of the sum would show).
+  bool EvalPoly(cd x, cd* g, cd* dg) const {
+    cd d = 0.0, dd = 0.0, u = 0.0, du = 0.0;
+    double ad = 0.0;
+    const double ax = std::abs(x);
+    for (size_t k = den.size(); k-- > 0;) {
+      dd = dd * x + d;
+      d = d * x + den[k];
+      ad = ad * ax + std::abs(den[k]);
+      du = du * x + u;
+      u = u * x + num[k];
+    }
+    if (!(ad <= 1e4 * std::abs(d))) return false;
+    const cd id = Inv(d);
+    *g = u * id;
+    *dg = (du * d - u * dd) * id * id;
+    return true;
   }
   void Eval(cd x, cd* g, cd* dg) const {
     if (n == 0) {
@@ -149,6 +209,10 @@ struct Block {
       *dg = dgv;
       return;
     }
+    if (poly && EvalPoly(x, g, dg)) return;
+    EvalGeneral(x, g, dg);
+  }
+  void EvalGeneral(cd x, cd* g, cd* dg) const {
     // Gaussian elimination with partial pivoting on [x I - A | B], then
     // v = (x I - A)^-1 B and w = (x I - A)^-1 v.
     cd M[kMaxBlock * kMaxBlock], v[kMaxBlock], w[kMaxBlock];
@@ -267,35 +331,97 @@ struct StabilityCounter::Impl {
   int na = 0;      // axes
   bool ok = true;
   std::string message;
-  int z0 = 0, zk0 = 0, states = 0;
+  int states = 0;
   Eigen::VectorXcd poles;     // kept base poles
   Eigen::MatrixXcd residues;  // kept x (na * na), column-major T entries
   std::vector<Chain> base;    // per axis
   std::vector<ControllerBlocks> base_blocks;
-  // Base values at the memo points.
-  int memo_shift = 0;
-  std::vector<Eigen::VectorXcd> memo_T, memo_dT, memo_K, memo_dK;
-  // And at the first points of every finer level (t = k 2^-L, k < 64): the
-  // slow modes (an integrator's) sit within 1e-6 of the contour's start.
   struct Entry {
     Eigen::VectorXcd T, dT, K, dK;
   };
-  std::unordered_map<std::uint64_t, Entry> memo_start;
+  // One boundary: the stability boundary (damping 0) or, continuous loops
+  // only, the rays of damping ratio +-close_call_damping.
+  struct Contour {
+    double damping = 0.0;
+    cd dir{0.0, 1.0};        // s = w dir on the upper ray
+    double threshold = 0.0;  // a root is outside when Re > threshold |root|
+    int z0 = 0, zk0 = 0;
+    bool ok = true;
+    std::string message;
+    // Base values at the memo points, filled on the contour's first count
+    // (once, for every thread).
+    mutable std::once_flag filled;
+    mutable int memo_shift = 0;
+    mutable std::vector<Eigen::VectorXcd> memo_T, memo_dT, memo_K, memo_dK;
+    // And at the first points of every finer level (t = k 2^-L, k < 64): the
+    // slow modes (an integrator's) sit within 1e-6 of the contour's start.
+    mutable std::unordered_map<std::uint64_t, Entry> memo_start;
+  };
+  std::deque<Contour> contours;  // not moved once built (once_flag)
+
+  void Fill(const Contour& c) const {
+    const int level = opt.memo_level;
+    c.memo_shift = kTop - level;
+    const int count = (1 << level) + 1;
+    c.memo_T.resize(count);
+    c.memo_dT.resize(count);
+    c.memo_K.resize(count);
+    c.memo_dK.resize(count);
+    for (int i = 0; i < count; ++i) {
+      cd x, dx;
+      if (!Point(c, static_cast<std::uint64_t>(i) << c.memo_shift, &x, &dx)) continue;
+      BaseT(x, &c.memo_T[i], &c.memo_dT[i]);
+      BaseK(x, &c.memo_K[i], &c.memo_dK[i]);
+    }
+    for (int l = level + 1; l <= 50; ++l)
+      for (std::uint64_t k = 1; k < 64; k += 2) {
+        const std::uint64_t idx = k << (kTop - l);
+        cd x, dx;
+        if (!Point(c, idx, &x, &dx)) continue;
+        Entry& entry = c.memo_start[idx];
+        BaseT(x, &entry.T, &entry.dT);
+        BaseK(x, &entry.K, &entry.dK);
+      }
+  }
 
   // Contour point of parameter index idx: x and dx/dt.
-  bool Point(std::uint64_t idx, cd* x, cd* dxdt) const {
+  bool Point(const Contour& ct, std::uint64_t idx, cd* x, cd* dxdt) const {
     const double t = std::ldexp(static_cast<double>(idx), -kTop);
     if (T > 0) {
-      *x = std::polar(1.0, kPi * t);
-      *dxdt = cd(0.0, kPi) * *x;
+      if (ct.damping == 0.0) {
+        *x = std::polar(1.0, kPi * t);
+        *dxdt = cd(0.0, kPi) * *x;
+        return true;
+      }
+      // z = e^{s T} along the ray s = w dir, w T from 0 to pi / Im(dir): from
+      // z = 1 to the negative real axis (a closed spiral with its mirror).
+      const cd a = (kPi / ct.dir.imag()) * ct.dir;
+      *x = std::exp(t * a);
+      *dxdt = a * *x;
       return true;
     }
     if (idx >= kOne) return false;  // s = infinity
     const double phi = 0.5 * kPi * t;
     const double c = std::cos(phi);
-    *x = cd(0.0, opt.w_ref * std::tan(phi));
-    *dxdt = cd(0.0, opt.w_ref * 0.5 * kPi / (c * c));
+    if (ct.damping == 0.0) {
+      *x = cd(0.0, opt.w_ref * std::tan(phi));
+      *dxdt = cd(0.0, opt.w_ref * 0.5 * kPi / (c * c));
+    } else {
+      *x = opt.w_ref * std::tan(phi) * ct.dir;
+      *dxdt = opt.w_ref * 0.5 * kPi / (c * c) * ct.dir;
+    }
     return true;
+  }
+  // Outside the contour (counted): Re l > threshold |l| (s-plane).
+  bool Outside(const Contour& ct, cd l) const { return l.real() > ct.threshold * std::abs(l); }
+  bool OnContour(const Contour& ct, cd l) const {
+    return std::abs(l.real() - (ct.damping == 0.0 ? 0.0 : ct.threshold) * std::abs(l)) <=
+           opt.resolution * std::abs(l);
+  }
+  const Contour* Find(double damping) const {
+    for (const Contour& c : contours)
+      if (c.damping == damping) return &c;
+    return nullptr;
   }
   double FrequencyHz(cd x) const {
     return T > 0 ? std::arg(x) / (2.0 * kPi * T) : x.imag() / (2.0 * kPi);
@@ -372,6 +498,17 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
     return;
   }
   const double tol = m.opt.unstable_tolerance;
+  {
+    m.contours.emplace_back().threshold = tol;
+    const double zc = m.opt.close_call_damping;
+    if (zc > 0 && zc < 1)
+      for (double d : {zc, -zc}) {
+        Impl::Contour& c = m.contours.emplace_back();
+        c.damping = d;
+        c.dir = cd(-d, std::sqrt(1.0 - d * d));
+        c.threshold = -d;
+      }
+  }
   // Residues (C r_k)(R^-1 B)_k: R^-1 rather than the left eigenvectors, which
   // a repeated eigenvalue (x and y alike at standstill) leaves unpaired.
   const Eigen::MatrixXcd CR = Cc.cast<cd>() * e.vectors;
@@ -380,7 +517,8 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
   Eigen::VectorXd rnorm(n);
   for (int k = 0; k < n; ++k) {
     const cd l = ContinuousPole(e.values(k), m.T);
-    if (l.real() > tol * std::abs(l)) ++m.z0;
+    for (Impl::Contour& c : m.contours)
+      if (m.Outside(c, l)) ++c.z0;
     Eigen::MatrixXcd Rk = CR.col(k) * RB.row(k);
     res.row(k) = Eigen::Map<Eigen::RowVectorXcd>(Rk.data(), m.na * m.na);
     rnorm(k) = res.row(k).cwiseAbs().maxCoeff();
@@ -399,24 +537,32 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
     m.poles(static_cast<long>(i)) = e.values(kept[i]);
     m.residues.row(static_cast<long>(i)) = res.row(kept[i]);
     const cd l = ContinuousPole(e.values(kept[i]), m.T);
-    if (std::abs(l.real()) <= m.opt.resolution * std::abs(l)) {
+    if (m.OnContour(m.contours[0], l)) {
       fail(fmt::format("a mode of the base loop on the stability boundary ({:.6g} Hz)",
                        l.imag() / (2.0 * kPi)));
       return;
     }
+    for (size_t c = 1; c < m.contours.size(); ++c)
+      if (m.OnContour(m.contours[c], l) && m.contours[c].ok) {
+        m.contours[c].ok = false;
+        m.contours[c].message =
+            fmt::format("a mode of the base loop on the damping {:g} boundary ({:.6g} Hz)",
+                        m.contours[c].damping, l.imag() / (2.0 * kPi));
+      }
   }
   for (const ControllerBlocks& c : base) {
     std::vector<cd> poles;
     for (const StateSpace& b : c) BlockPoles(b, &poles);
     for (const cd p : poles) {
       const cd l = ContinuousPole(p, m.T);
-      if (l.real() > tol * std::abs(l)) ++m.zk0;
+      for (Impl::Contour& ct : m.contours)
+        if (m.Outside(ct, l)) ++ct.zk0;
     }
   }
   // The pole-residue form against direct solves of the base loop.
   for (double t : {0.13, 0.37, 0.61, 0.89}) {
     cd x, dx;
-    m.Point(static_cast<std::uint64_t>(std::ldexp(t, kTop)), &x, &dx);
+    m.Point(m.contours[0], static_cast<std::uint64_t>(std::ldexp(t, kTop)), &x, &dx);
     Eigen::MatrixXcd Mx = -A0.cast<cd>();
     Mx.diagonal().array() += x;
     const Eigen::MatrixXcd direct =
@@ -433,33 +579,12 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
       return;
     }
   }
-  m.memo_shift = kTop - m.opt.memo_level;
-  const int count = (1 << m.opt.memo_level) + 1;
-  m.memo_T.resize(count);
-  m.memo_dT.resize(count);
-  m.memo_K.resize(count);
-  m.memo_dK.resize(count);
-  for (int i = 0; i < count; ++i) {
-    cd x, dx;
-    if (!m.Point(static_cast<std::uint64_t>(i) << m.memo_shift, &x, &dx)) continue;
-    m.BaseT(x, &m.memo_T[i], &m.memo_dT[i]);
-    m.BaseK(x, &m.memo_K[i], &m.memo_dK[i]);
-  }
-  for (int level = m.opt.memo_level + 1; level <= 50; ++level)
-    for (std::uint64_t k = 1; k < 64; k += 2) {
-      const std::uint64_t idx = k << (kTop - level);
-      cd x, dx;
-      if (!m.Point(idx, &x, &dx)) continue;
-      Impl::Entry& entry = m.memo_start[idx];
-      m.BaseT(x, &entry.T, &entry.dT);
-      m.BaseK(x, &entry.K, &entry.dK);
-    }
 }
 
 StabilityCounter::~StabilityCounter() = default;
 bool StabilityCounter::ok() const { return impl_->ok; }
 const std::string& StabilityCounter::message() const { return impl_->message; }
-int StabilityCounter::base_unstable() const { return impl_->z0; }
+int StabilityCounter::base_unstable() const { return impl_->contours.front().z0; }
 int StabilityCounter::base_states() const { return impl_->states; }
 const LoopPlant& StabilityCounter::plant() const { return impl_->plant; }
 
@@ -484,19 +609,153 @@ int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>&
   return n;
 }
 
-StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) const {
+namespace {
+
+// The closed loop of `plant` and `k` (the chains in series per axis).
+Eigen::MatrixXd ClosedLoopOf(const LoopPlant& plant, const std::vector<ControllerBlocks>& k) {
+  std::vector<StateSpace> series;
+  for (const ControllerBlocks& c : k) {
+    if (c.empty()) throw std::invalid_argument("a controller chain is empty");
+    StateSpace g = c.front();
+    for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
+    series.push_back(std::move(g));
+  }
+  Eigen::MatrixXd A, B;
+  CloseAtControllers(plant, series, &A, &B);
+  return A;
+}
+
+int UnstableOf(const Eigen::VectorXcd& values, double T, double tolerance) {
+  int n = 0;
+  for (long i = 0; i < values.size(); ++i) {
+    const cd l = ContinuousPole(values(i), T);
+    if (l.real() > tolerance * std::abs(l)) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant,
+                         const std::vector<ControllerBlocks>& k,
+                         const std::function<Descriptor()>& full, bool report_close_calls,
+                         double tolerance) {
+  DecidedCount out;
+  const auto note = [&out](std::string why) {
+    if (out.reason.empty()) out.reason = std::move(why);
+  };
+  const auto count = [&](double damping, StabilityCount* c) {
+    *c = counter->Count(k, damping);
+    ++out.counts;
+    out.points += c->points;
+    if (!c->certified) note(fmt::format("count below damping {:g}: {}", damping, c->reason));
+    return c->certified;
+  };
+  const bool refine = plant.T <= 0 && static_cast<bool>(full);
+  const double zc = kCloseCallDamping;
+  if (counter && !refine) {
+    // No full model: the count at the boundary decides. With close calls
+    // wanted the count below zc comes first: none there is stable with no
+    // close call in one count; otherwise the boundary's count decides and a
+    // stable verdict reports the roots below zc.
+    StabilityCount c0, cl;
+    if (report_close_calls && count(zc, &cl)) {
+      if (cl.unstable == 0) return out;
+      if (count(0.0, &c0)) {
+        out.unstable = c0.unstable;
+        if (c0.unstable == 0) out.close_calls = cl.unstable;
+        return out;
+      }
+    } else if (!report_close_calls && count(0.0, &c0)) {
+      out.unstable = c0.unstable;
+      return out;
+    }
+  }
+  if (counter && refine) {
+    StabilityCount cl, cr, c0;
+    if (count(zc, &cl)) {
+      if (cl.unstable == 0) return out;  // no root within zc of the boundary or beyond
+      if (count(-zc, &cr) && cr.unstable >= 1) {
+        if (cr.unstable == cl.unstable) {
+          out.unstable = cr.unstable;  // none in the cone
+          return out;
+        }
+        if (count(0.0, &c0)) {
+          out.unstable = c0.unstable;
+          return out;
+        }
+      }
+    }
+  }
+  // The reduced loop's eigenvalues.
+  out.reduced_eigen = true;
+  const GeneralEigenResult e = GeneralEigen(ClosedLoopOf(plant, k), false, false);
+  if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
+  out.unstable = UnstableOf(e.values, plant.T, tolerance);
+  int clear = 0;
+  std::vector<cd> cone;
+  for (long i = 0; i < e.values.size(); ++i) {
+    const cd l = ContinuousPole(e.values(i), plant.T);
+    const double d = DampingRatioOf(l);
+    if (d < -zc) ++clear;
+    if (std::abs(d) <= zc && l.imag() >= 0) cone.push_back(l);
+  }
+  if (clear > 0 || cone.empty()) return out;  // decided by the roots outside the cone
+  if (!refine) {                              // no full model to refine on: reported
+    out.close_calls = report_close_calls && out.unstable == 0 ? static_cast<int>(cone.size()) : 0;
+    return out;
+  }
+  const Descriptor d = full();
+  const std::vector<RefinedRoot> r = RefineOnFullModel(d, cone);
+  int unstable = 0;
+  bool decided = true;
+  for (const RefinedRoot& x : r) {
+    if (!x.ok || !x.decided) {
+      decided = false;
+      note(fmt::format("refinement of the root at {:.6g} Hz (damping {:.2e}): {}",
+                       x.reduced.imag() / (2.0 * kPi), DampingRatioOf(x.reduced), x.message));
+      break;
+    }
+    if (x.lambda.real() > tolerance * std::abs(x.lambda)) unstable += x.reduced.imag() > 0 ? 2 : 1;
+  }
+  if (decided) {
+    out.refined = static_cast<int>(r.size());
+    out.unstable = unstable;
+    return out;
+  }
+  // The dense full model decides (the reference; rare).
+  out.full_eigen = true;
+  const GeneralEigenResult f = GeneralEigen(Eigen::MatrixXd(ToStateSpace(d).A), false, false);
+  if (f.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", f.info));
+  out.unstable = UnstableOf(f.values, 0.0, tolerance);
+  return out;
+}
+
+StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k,
+                                       double damping) const {
   const Impl& m = *impl_;
   StabilityCount out;
   if (!m.ok) {
     out.reason = m.message;
     return out;
   }
+  const Impl::Contour* ctp = m.Find(damping);
+  if (!ctp) {
+    out.reason = fmt::format("no contour at damping ratio {:g} ({} loop)", damping,
+                             m.T > 0 ? "a sampled-data" : "this");
+    return out;
+  }
+  const Impl::Contour& ct = *ctp;
+  if (!ct.ok) {
+    out.reason = ct.message;
+    return out;
+  }
+  std::call_once(ct.filled, [&] { m.Fill(ct); });
   if (static_cast<int>(k.size()) != m.na) {
     out.reason = fmt::format("{} controllers for {} axes", k.size(), m.na);
     return out;
   }
   const int na = m.na;
-  const double tol = m.opt.unstable_tolerance;
   for (const ControllerBlocks& c : k)
     if (c.empty() || !BlocksFit(c)) {
       out.reason = fmt::format(
@@ -529,10 +788,10 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     zk_of.push_back(0);
     for (const cd p : poles) {
       const cd l = ContinuousPole(p, m.T);
-      if (l.real() > tol * std::abs(l)) ++zk_of.back();
-      if (std::abs(l.real()) <= m.opt.resolution * std::abs(l)) {
-        out.reason = fmt::format("a controller pole on the stability boundary ({:.6g} Hz)",
-                                 l.imag() / (2.0 * kPi));
+      if (m.Outside(ct, l)) ++zk_of.back();
+      if (m.OnContour(ct, l)) {
+        out.reason =
+            fmt::format("a controller pole on the boundary ({:.6g} Hz)", l.imag() / (2.0 * kPi));
         out.at_hz = l.imag() / (2.0 * kPi);
         return out;
       }
@@ -560,21 +819,21 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
   const auto eval = [&](std::uint64_t idx, Val* v) -> bool {
     ++points;
     cd x, dxdt;
-    if (!m.Point(idx, &x, &dxdt)) {  // s = infinity: T0 = 0
+    if (!m.Point(ct, idx, &x, &dxdt)) {  // s = infinity: T0 = 0
       *v = Val{1.0, 0.0, std::numeric_limits<double>::infinity()};
       return true;
     }
     v->hz = m.FrequencyHz(x);
     Eigen::VectorXcd Tl, dTl, K0l, dK0l;
     const Eigen::VectorXcd *Tv, *dTv, *K0, *dK0;
-    const std::uint64_t mask = (std::uint64_t{1} << m.memo_shift) - 1;
+    const std::uint64_t mask = (std::uint64_t{1} << ct.memo_shift) - 1;
     if ((idx & mask) == 0) {
-      const size_t i = static_cast<size_t>(idx >> m.memo_shift);
-      Tv = &m.memo_T[i];
-      dTv = &m.memo_dT[i];
-      K0 = &m.memo_K[i];
-      dK0 = &m.memo_dK[i];
-    } else if (const auto it = m.memo_start.find(idx); it != m.memo_start.end()) {
+      const size_t i = static_cast<size_t>(idx >> ct.memo_shift);
+      Tv = &ct.memo_T[i];
+      dTv = &ct.memo_dT[i];
+      K0 = &ct.memo_K[i];
+      dK0 = &ct.memo_dK[i];
+    } else if (const auto it = ct.memo_start.find(idx); it != ct.memo_start.end()) {
       Tv = &it->second.T;
       dTv = &it->second.dT;
       K0 = &it->second.K;
@@ -688,11 +947,11 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k) c
     out.reason = fmt::format("the winding {:.3f} is not an integer", w);
     return out;
   }
-  const long z = m.z0 + zk - m.zk0 - r;
+  const long z = ct.z0 + zk - ct.zk0 - r;
   if (z < 0) {
     out.reason =
         fmt::format("a negative count ({}: base {}, controllers {} against {}, winding {})", z,
-                    m.z0, zk, m.zk0, r);
+                    ct.z0, zk, ct.zk0, r);
     return out;
   }
   out.certified = true;

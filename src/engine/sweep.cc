@@ -100,15 +100,16 @@ nlohmann::json Details(const RunResults& res, bool eigenvalues) {
     for (size_t i = 0; i < res.stability.size(); ++i) {
       const auto& s = res.stability[i];
       st.push_back({RadPerSecToRpm(res.closed_loop_speeds[i]), s.spectral_abscissa,
-                    s.min_damping_ratio, s.stable ? 1 : 0});
+                    s.min_damping_ratio, s.stable ? 1 : 0, s.close_calls});
     }
     d["stability"] = st;
   }
   if (res.closed_loop_counted) {
     // The evidence of the counted verdicts (analysis/stability_count.h).
-    nlohmann::json c = {{"counts", res.counts.counts},
-                        {"escalated", res.counts.escalated},
-                        {"points", res.counts.points}};
+    nlohmann::json c = {
+        {"counts", res.counts.counts},           {"escalated", res.counts.escalated},
+        {"refined", res.counts.refined},         {"full_model", res.counts.full_model},
+        {"close_calls", res.counts.close_calls}, {"points", res.counts.points}};
     if (!res.counts.reasons.empty()) c["reasons"] = res.counts.reasons;
     d["counted"] = c;
   }

@@ -71,7 +71,7 @@ void WriteSweepTables(const std::vector<StoredEvaluation>& rows,
   if (any_stability)
     WriteTable(dir, "stability_map.csv", [&](std::ofstream& f) {
       for (const auto& v : variables) f << v.name << ",";
-      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable\n";
+      f << "speed_rpm,spectral_abscissa_per_s,min_damping_ratio,stable,close_calls\n";
       for (size_t i = 0; i < rows.size(); ++i) {
         if (!details[i].contains("stability")) continue;
         for (const auto& s : details[i]["stability"]) {
@@ -81,8 +81,11 @@ void WriteSweepTables(const std::vector<StoredEvaluation>& rows,
           const auto cell = [](const nlohmann::json& v) {
             return v.is_null() ? std::string() : SweepNumber(v.get<double>());
           };
+          // close_calls: roots within damping 1e-3 of the boundary the reduced
+          // model decided (sampled data); stores written before it: empty.
           f << SweepNumber(s[0].get<double>()) << "," << cell(s[1]) << "," << cell(s[2]) << ","
-            << (s[3].get<int>() ? "true" : "false") << "\n";
+            << (s[3].get<int>() ? "true" : "false") << ","
+            << (s.size() > 4 ? std::to_string(s[4].get<int>()) : std::string()) << "\n";
         }
       }
     });

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "ambsynth/control/digital.h"
@@ -404,8 +406,9 @@ namespace {
 
 // The verdict at `omega` by the certified root count at the retained and the
 // check level (the same two levels and agreement rule as the eigen verdict),
-// each counter cached per plant; an uncertified count falls back to the
-// eigenvalues of that analysed loop. No modes: the damping metrics are NaN.
+// each counter cached per plant; close calls (roots within kCloseCallDamping
+// of the boundary) are decided on the full model and an uncertified count
+// falls back to eigenvalues (DecideCount). No modes: the damping metrics are NaN.
 StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std::string& basis_key,
                                   double omega, AnalysisCache* cache, CountStats* stats) {
   const ClosedLoopDefinition& def = solver.definition();
@@ -420,6 +423,12 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
   s.worst_label = "";
   int counts[2] = {0, 0};
   const int levels[2] = {solver.retained_modes(), solver.check_modes()};
+  // The full model of this design at omega, for close calls (continuous loops).
+  std::optional<Descriptor> full_model;
+  const std::function<Descriptor()> full = [&] {
+    if (!full_model) full_model = ToDescriptor(AssembleClosedLoop(def, omega));
+    return *full_model;
+  };
   for (int level = 0; level < 2; ++level) {
     const int m = levels[level];
     // The finer level checks a stable verdict; an unstable retained level is
@@ -430,30 +439,32 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
     }
     // A plant's first design (and every design without a cache) is decided
     // by the eigenvalues of its analysed loop; the counter is built for the
-    // second and serves the rest.
+    // second and serves the rest. Close calls go to the full model either way.
     const std::string key =
         LoopPlantKey(CacheKey().Add("basis", basis_key), def, sampled, omega, m).text();
-    if (!cache || !cache->SeenBefore(key)) {
-      counts[level] =
-          EigenvalueCount(solver.Plant(omega, m), k, solver.options().unstable_tolerance);
-      continue;
+    std::shared_ptr<const StabilityCounter> counter;
+    if (cache && cache->SeenBefore(key))
+      counter = cache->GetCounter(key, [&] {
+        return std::make_shared<const StabilityCounter>(solver.Plant(omega, m), k, co);
+      });
+    const DecidedCount d =
+        DecideCount(counter.get(), counter ? counter->plant() : solver.Plant(omega, m), k, full,
+                    /*report_close_calls=*/level == 1 || levels[1] <= levels[0],
+                    solver.options().unstable_tolerance);
+    counts[level] = d.unstable;
+    s.close_calls = std::max(s.close_calls, d.close_calls);
+    if (!counter) continue;
+    stats->counts += d.counts;
+    stats->points += d.points;
+    stats->refined += d.refined;
+    if (d.full_eigen) ++stats->full_model;
+    stats->close_calls += d.close_calls;
+    if (d.reduced_eigen) {
+      ++stats->escalated;
+      if (!d.reason.empty() && stats->reasons.size() < 5)
+        stats->reasons.push_back(
+            fmt::format("{:.6g} rpm, {} modes: {}", RadPerSecToRpm(omega), m, d.reason));
     }
-    const std::shared_ptr<const StabilityCounter> counter = cache->GetCounter(key, [&] {
-      return std::make_shared<const StabilityCounter>(solver.Plant(omega, m), k, co);
-    });
-    const StabilityCount c = counter->Count(k);
-    ++stats->counts;
-    stats->points += c.points;
-    if (c.certified) {
-      counts[level] = c.unstable;
-      continue;
-    }
-    // Not certified: the eigenvalues of the same analysed loop decide.
-    ++stats->escalated;
-    if (stats->reasons.size() < 5)
-      stats->reasons.push_back(
-          fmt::format("{:.6g} rpm, {} modes: {}", RadPerSecToRpm(omega), m, c.reason));
-    counts[level] = EigenvalueCount(counter->plant(), k, solver.options().unstable_tolerance);
   }
   s.unstable_modes = counts[0];
   s.check_unstable_modes = counts[1];

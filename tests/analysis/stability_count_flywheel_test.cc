@@ -63,15 +63,13 @@ TEST(StabilityCountFlywheel, SeedRangeAgreesWithTheEigenvalues) {
 }
 
 // A CI-sized share of the benchmark's set (tests/benchmarks/verdict_agreement.cc):
-// Latin-hypercube designs over the seed's range and designs with random
-// actuator geometry (turns, bias) agree with the full model (dense dgeevx of
-// the assembled loop). Pairs 0.5 % either side of the counted stability
-// boundary agree with the eigenvalues of the same reduced loop (the count is
-// exact for its model) but not always with the full model: on the
-// benchmark's 100 such designs, 8 counted unstable are stable in the full
-// model, a 1.22 kHz mode whose real part moves +0.42, +0.26, -0.06 1/s from
-// 107 to 133 modes to the full model (the reduction, not the count; README
-// "Counted verdicts"). They are printed here, not asserted.
+// Latin-hypercube designs over the seed's range, designs with random
+// actuator geometry (turns, bias) and pairs 0.5 % either side of the counted
+// stability boundary agree with the full model (dense dgeevx of the assembled
+// loop). At the boundary the reduced model alone can be wrong (a 1.22 kHz
+// mode whose real part moves +0.42, +0.26, -0.06 1/s from 107 to 133 modes to
+// the full model): those roots are close calls, decided on the full model
+// (analysis/full_refine.h), and at least one of the pairs needs it.
 TEST(StabilityCountFlywheel, CountedVerdictsAgreeWithTheFullModel) {
   testing::VerdictReference ref(testing::SourcePath("studies/flywheel_rootlocus.yaml"));
   std::vector<testing::VerdictCase> cases =
@@ -91,23 +89,25 @@ TEST(StabilityCountFlywheel, CountedVerdictsAgreeWithTheFullModel) {
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(unstable, 3);
   EXPECT_LT(unstable, static_cast<int>(cases.size()) - 3);
-  int boundary = 0, full_disagrees = 0, stable = 0;
+  int boundary = 0, stable = 0, refined = 0, reduced_wrong = 0;
   for (const auto& c : ref.BoundaryCases(3, 0.005, 5)) {
     ++boundary;
     const testing::VerdictOutcome o = ref.Check(c);
-    const int eig = ref.ReducedEigenvalueCount(c);
-    EXPECT_EQ(o.counted[0], eig) << "kp " << c.kp << ", kd " << c.kd << ", " << c.rpm << " rpm";
+    EXPECT_EQ(o.counted_stable, o.full == 0)
+        << "kp " << c.kp << ", kd " << c.kd << ", " << c.rpm << " rpm: counted " << o.counted[0]
+        << "/" << o.counted[1] << ", full " << o.full;
+    EXPECT_TRUE(o.certified) << "kp " << c.kp << ", kd " << c.kd << ", " << c.rpm << " rpm";
     if (o.counted_stable) ++stable;
-    if (o.counted_stable != (o.full == 0)) {
-      ++full_disagrees;
-      std::printf("boundary kp %.6g kd %.6g %.6g rpm: counted %d/%d, full model %d\n", c.kp, c.kd,
-                  c.rpm, o.counted[0], o.counted[1], o.full);
-    }
+    if (o.refined > 0) ++refined;
+    if ((ref.ReducedEigenvalueCount(c) == 0) != (o.full == 0)) ++reduced_wrong;
   }
   EXPECT_EQ(boundary, 6);
-  EXPECT_GE(stable, 3);  // the lower member of each pair
-  std::printf("boundary pairs: %d designs, %d disagree with the full model\n", boundary,
-              full_disagrees);
+  EXPECT_GE(stable, 3);   // the lower member of each pair
+  EXPECT_GE(refined, 1);  // close calls occur at the boundary and go to the full model
+  std::printf(
+      "boundary pairs: %d designs, %d decided on the full model, %d where the reduced "
+      "loop's own eigenvalues are on the wrong side\n",
+      boundary, refined, reduced_wrong);
 }
 
 }  // namespace

@@ -36,6 +36,26 @@ StabilityCountOptions Options(const ClosedLoopModalSolver& solver) {
   return o;
 }
 
+// Roots of the closed loop of damping ratio below `zc` (dgeevx; sampled
+// data: of the principal log(z) / T).
+int BelowDamping(const LoopPlant& plant, const std::vector<ControllerBlocks>& k, double zc) {
+  std::vector<StateSpace> series;
+  for (const ControllerBlocks& c : k) {
+    StateSpace g = c.front();
+    for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
+    series.push_back(g);
+  }
+  Eigen::MatrixXd A, B;
+  CloseAtControllers(plant, series, &A, &B);
+  const Eigen::VectorXcd v = GeneralEigen(A, false).values;
+  int n = 0;
+  for (long i = 0; i < v.size(); ++i) {
+    const cd l = plant.T > 0 ? std::log(v(i)) / plant.T : v(i);
+    if (l.real() > -zc * std::abs(l)) ++n;
+  }
+  return n;
+}
+
 // Over a grid of gains from unstable (no P against the negative stiffness, no
 // D) through stable to unstable again (high D), the count is certified and
 // equals the number of unstable eigenvalues, on the continuous loop and on
@@ -68,6 +88,17 @@ TEST(StabilityCount, RigCountEqualsTheUnstableEigenvalues) {
         EXPECT_EQ(c.unstable, ref)
             << "digital " << digital << " kp " << kp << " kd " << kd << " winding " << c.winding;
         (ref == 0 ? stable : unstable)++;
+        // The close-call boundaries: the roots of damping ratio below +-zc
+        // (sampled data: of log(z) / T, the contour a closed spiral through
+        // z = 1), against the same eigenvalues.
+        for (const double zc : {kCloseCallDamping, -kCloseCallDamping}) {
+          const StabilityCount t = counter.Count(k, zc);
+          ASSERT_TRUE(t.certified) << "digital " << digital << " kp " << kp << " kd " << kd
+                                   << " zc " << zc << ": " << t.reason;
+          EXPECT_EQ(t.unstable, BelowDamping(plant, k, zc))
+              << "digital " << digital << " kp " << kp << " kd " << kd << " zc " << zc;
+        }
+        EXPECT_FALSE(counter.Count(k, 0.3).certified);  // no contour kept there
       }
     // Both verdicts occur, and the unstable counts reach beyond one root pair.
     EXPECT_GT(stable, 5) << digital;
@@ -133,7 +164,7 @@ TEST(StabilityCount, APoleOnTheBoundaryIsNotCounted) {
   for (auto& chain : k) chain.push_back(StateSpace{Eigen::MatrixXd::Zero(1, 1), one, one, one});
   const StabilityCount c = counter.Count(k);
   EXPECT_FALSE(c.certified);
-  EXPECT_NE(c.reason.find("stability boundary"), std::string::npos) << c.reason;
+  EXPECT_NE(c.reason.find("controller pole on the boundary"), std::string::npos) << c.reason;
 }
 
 }  // namespace

@@ -97,23 +97,26 @@ void BM_Verdict_ControllerChange(benchmark::State& state) {
   const StabilityCounter retained(solver.Plant(f.w, solver.retained_modes()), base, co);
   const StabilityCounter check(solver.Plant(f.w, solver.check_modes()), base, co);
   std::vector<double> per;
-  int uncertified = 0, unstable = 0;
-  long points = 0, fresh = 0;
+  int uncertified = 0, unstable = 0, close_calls = 0;
+  long points = 0;
   for (auto _ : state) {
-    uncertified = unstable = 0;
-    points = fresh = 0;
+    uncertified = unstable = close_calls = 0;
+    points = 0;
     per.push_back(SecondsOf([&] {
                     for (const auto& [kp, kd] : f.designs) {
+                      // The sweep's path (study/runner.cc CountedStability):
+                      // DecideCount at the retained level, then at the check
+                      // level when stable (sampled data: no full model).
                       const auto k = AnalysedControllerBlocks(solver, f.Specs(kp, kd), f.w);
-                      StabilityCount c = retained.Count(k);
+                      DecidedCount c = DecideCount(&retained, retained.plant(), k, {}, false);
                       points += c.points;
-                      fresh += c.fresh_points;
-                      if (c.certified && c.unstable == 0) {
-                        c = check.Count(k);
+                      close_calls += c.close_calls;
+                      if (!c.reason.empty()) ++uncertified;
+                      if (c.unstable == 0) {
+                        c = DecideCount(&check, check.plant(), k, {}, true);
                         points += c.points;
-                        fresh += c.fresh_points;
+                        if (!c.reason.empty()) ++uncertified;
                       }
-                      if (!c.certified) ++uncertified;
                       if (c.unstable > 0) ++unstable;
                     }
                   }) /
@@ -127,7 +130,7 @@ void BM_Verdict_ControllerChange(benchmark::State& state) {
   state.counters["speedup_min"] = f.dense_s / med;  // the slower (median) verdict
   state.counters["speedup_best"] = f.dense_s / best;
   state.counters["points_per_verdict"] = static_cast<double>(points) / f.designs.size();
-  state.counters["fresh_per_verdict"] = static_cast<double>(fresh) / f.designs.size();
+  state.counters["close_calls"] = close_calls;
   state.counters["unstable"] = unstable;
   state.counters["uncertified"] = uncertified;
 }

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   const int geometry = argc > 3 ? std::atoi(argv[3]) : 100;
   VerdictReference ref(std::string(AMBSYNTH_SOURCE_DIR) + "/studies/flywheel_rootlocus.yaml");
   struct Tally {
-    int designs = 0, unstable = 0, mismatches = 0, uncertified = 0;
+    int designs = 0, unstable = 0, mismatches = 0, uncertified = 0, refined = 0, full_eigen = 0;
   };
   const auto run = [&](const char* name, const std::vector<VerdictCase>& cases) {
     Tally t;
@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
       ++t.designs;
       if (o.full > 0) ++t.unstable;
       if (!o.certified) ++t.uncertified;
+      if (o.refined > 0) ++t.refined;
+      if (o.full_eigen) ++t.full_eigen;
       if (o.counted_stable != (o.full == 0)) {
         ++t.mismatches;
         std::printf(
@@ -36,9 +38,9 @@ int main(int argc, char** argv) {
       }
     }
     std::printf(
-        "%-9s designs %4d  unstable (full model) %4d  uncertified counts %3d  "
-        "mismatches %d\n",
-        name, t.designs, t.unstable, t.uncertified, t.mismatches);
+        "%-9s designs %4d  unstable (full model) %4d  uncertified counts %3d  close calls "
+        "refined %3d  dense full model %2d  mismatches %d\n",
+        name, t.designs, t.unstable, t.uncertified, t.refined, t.full_eigen, t.mismatches);
     std::fflush(stdout);
     return t.mismatches;
   };

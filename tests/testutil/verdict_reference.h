@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,7 +35,9 @@ struct VerdictCase {
 struct VerdictOutcome {
   int counted[2] = {0, 0};  ///< unstable roots at the retained and the check level
   bool counted_stable = true, certified = true;
-  int full = 0;  ///< unstable eigenvalues of the full model
+  int full = 0;             ///< unstable eigenvalues of the full model
+  int refined = 0;          ///< close-call roots decided on the full model
+  bool full_eigen = false;  ///< a level was decided by the dense full model
 };
 
 class VerdictReference {
@@ -42,18 +46,31 @@ class VerdictReference {
       : study_(LoadStudy(study_path, Overrides(std::move(overrides)))) {}
 
   /// Unstable roots of `c` counted at both levels against the study's own
-  /// controllers at that speed (the sweep's path once the plant is cached);
-  /// an uncertified count falls back to the eigenvalues of that loop.
+  /// controllers at that speed (the sweep's path once the plant is cached,
+  /// DecideCount: close calls decided on the full model, an uncertified
+  /// count by eigenvalues). `certified`: no level needed the eigenvalues for
+  /// another reason than a close call.
   VerdictOutcome Counted(const VerdictCase& c) {
     Loop& loop = LoopOf(c);
     const double w = RpmToRadPerSec(c.rpm);
     const auto k = AnalysedControllerBlocks(*loop.solver, Specs(loop, c), w);
+    std::optional<Descriptor> full_model;
+    const std::function<Descriptor()> full = [&] {
+      if (!full_model) {
+        ClosedLoopDefinition def = loop.setup.def;
+        def.controllers = Specs(loop, c);
+        full_model = ToDescriptor(AssembleClosedLoop(def, w));
+      }
+      return *full_model;
+    };
     VerdictOutcome out;
     for (int level = 0; level < 2; ++level) {
       const StabilityCounter& counter = CounterOf(loop, w, level);
-      const StabilityCount r = counter.Count(k);
-      out.certified &= r.certified;
-      out.counted[level] = r.certified ? r.unstable : EigenvalueCount(counter.plant(), k);
+      const DecidedCount r = DecideCount(&counter, counter.plant(), k, full);
+      out.certified &= r.reason.empty();
+      out.refined += r.refined;
+      out.full_eigen |= r.full_eigen;
+      out.counted[level] = r.unstable;
     }
     out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
     return out;

@@ -23,6 +23,15 @@
 // damping, label and loop gain are reported; the worst one (lowest damping
 // ratio) is named.
 //
+// Close calls. On continuous loops a mode in the verdict within
+// kCloseCallDamping (1e-3) of the boundary in damping ratio is refined on the
+// full sparse model (analysis/full_refine.h) and its side (and reported
+// eigenvalue, `refined`) taken from there: the reduction can move such a
+// root across the axis. The finer level leaves its roots in that cone to the
+// same refined modes. The exact sampled-data loop has no sparse full model:
+// its close calls stay with the reduced model and a stable verdict reports
+// how many (StabilityMetrics::close_calls).
+//
 // Exclusions. A study may leave modes out of the verdict only by a
 // ModeExclusion (frequency range and/or label, with a reason). A matching
 // mode is excluded only when it is gain-stabilised: the open-loop gain of
@@ -147,6 +156,11 @@ struct StabilityMetrics {
   /// the sign of their real part is not settled by the check.
   int undecided = 0;
   double max_convergence_change = 0.0;  ///< over every retained mode
+  /// A stable verdict's roots within kCloseCallDamping (analysis/full_refine.h)
+  /// of the boundary that the reduced model decided because there is no full
+  /// model to refine them on (the exact sampled-data loop); continuous loops
+  /// refine theirs on the full model (0 here).
+  int close_calls = 0;
 };
 
 class ModalLoopGain;

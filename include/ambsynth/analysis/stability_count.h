@@ -42,11 +42,13 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "ambsynth/analysis/closed_loop_modal.h"
+#include "ambsynth/analysis/full_refine.h"
 #include "ambsynth/control/state_space.h"
 
 namespace ambsynth {
@@ -54,15 +56,19 @@ namespace ambsynth {
 struct StabilityCountOptions {
   double unstable_tolerance = 1e-9;  ///< as ClosedLoopModalOptions (for Z0 and Zk)
   int initial_level = 5;             ///< 2^7 intervals to start with
-  int memo_level = 14;               ///< base values kept at 2^14 + 1 points (8 MB at 4 axes)
-  double max_step = 0.8;             ///< rad: h |d log f / dt| per interval
-  double consistency = 0.05;         ///< |log(f_b / f_a) - trapezoid|
-  double resolution = 1e-7;          ///< shortest interval relative to its parameter
-  double min_abs = 1e-13;            ///< |f| below: a root on the contour
+  int memo_level = 14;        ///< base values kept at 2^14 + 1 points per boundary (8 MB at 4 axes)
+  double max_step = 0.8;      ///< rad: h |d log f / dt| per interval
+  double consistency = 0.05;  ///< |log(f_b / f_a) - trapezoid|
+  double resolution = 1e-7;   ///< shortest interval relative to its parameter
+  double min_abs = 1e-13;     ///< |f| below: a root on the contour
   int max_points = 40000;
   /// Continuous: the frequency (rad/s) at the middle of the parameter,
   /// w = w_ref tan(pi t / 2).
   double w_ref = 0.0;
+  /// The counter also keeps the boundaries of damping ratio
+  /// +-close_call_damping (Count's `damping`; each boundary's memo is built on
+  /// its first count); <= 0: none.
+  double close_call_damping = kCloseCallDamping;
 };
 
 struct StabilityCount {
@@ -97,14 +103,52 @@ class StabilityCounter {
   int base_states() const;
   const LoopPlant& plant() const;
 
-  /// The count for controllers `k` (one chain per axis, the same plant).
-  /// Thread-safe.
-  StabilityCount Count(const std::vector<ControllerBlocks>& k) const;
+  /// The count for controllers `k` (one chain per axis, the same plant):
+  /// the roots outside the stability region (damping = 0), or, continuous
+  /// loops only, the roots of damping ratio below `damping` =
+  /// +-options.close_call_damping (the boundary is then the two rays
+  /// s = w (-damping +- j sqrt(1 - damping^2)), w >= 0: the same count with
+  /// Z0, Zk, Zk0 taken for that region). Thread-safe.
+  StabilityCount Count(const std::vector<ControllerBlocks>& k, double damping = 0.0) const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A level's count of unstable roots with its close calls decided on the full
+/// model (analysis/full_refine.h), continuous loops:
+///  1. the count below damping +zc (zc = kCloseCallDamping): none, stable;
+///  2. else the count below -zc: one or more, unstable (the reported number is
+///     the count at the boundary, damping 0: roots in the cone are not refined,
+///     the verdict does not depend on them);
+///  3. else (every root of damping < zc is within the cone) or when a count is
+///     not certified: the reduced loop's eigenvalues (dgeevx); with no root
+///     below -zc its cone roots are refined on the full model (`full`), and
+///     each refined root's side decides; a refinement that is not decided
+///     hands the verdict to the dense eigenvalues of the full model.
+/// `counter` may be null (a plant's first design: step 3 directly). Sampled
+/// data (no full sparse model: the exact sampled-data loop of the full model
+/// would need the matrix exponential of the full plant), or `full` empty: the
+/// count at the boundary (else the reduced eigenvalues) decides, and with
+/// `report_close_calls` a stable verdict reports in `close_calls` its roots
+/// of damping ratio below zc, which the reduced model decided (the count
+/// below zc first: the sweep asks it of the check level, which runs for
+/// stable designs only, so that a stable design without close calls costs
+/// one count there as before).
+struct DecidedCount {
+  int unstable = 0;
+  int counts = 0, points = 0;  ///< contour counts made and their evaluations
+  bool reduced_eigen = false;  ///< step 3 ran
+  int refined = 0;             ///< cone roots decided on the full model (pairs once)
+  bool full_eigen = false;     ///< the dense full model decided
+  int close_calls = 0;  ///< no full model, stable: roots of damping < zc the reduced model decided
+  std::string reason;   ///< why a step did not conclude (first one)
+};
+DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant,
+                         const std::vector<ControllerBlocks>& k,
+                         const std::function<Descriptor()>& full, bool report_close_calls = true,
+                         double tolerance = 1e-9);
 
 /// The reference: the unstable eigenvalues (Re lambda > tolerance |lambda|,
 /// sampled data through log(z) / T) of `plant` closed by `k` (dgeevx).
