@@ -856,7 +856,8 @@ ClosedLoopModalResult ClosedLoopModalSolver::Solve(double omega) const {
       ++st.unstable_modes;
       lowest_unstable = std::min(lowest_unstable, md.freq_hz);
     }
-    if (!close_calls && std::abs(md.damping_ratio) <= kCloseCallDamping) ++st.close_calls;
+    if (!close_calls && std::abs(md.damping_ratio) <= kCloseCallDamping)
+      st.close_calls += md.lambda.imag() > 0 ? 2 : 1;  // roots, as the count
   }
   for (const Mode& md : res.modes)
     if (!md.excluded && !md.unstable && md.freq_hz < lowest_unstable)

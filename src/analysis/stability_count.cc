@@ -692,17 +692,18 @@ DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant
   const GeneralEigenResult e = GeneralEigen(ClosedLoopOf(plant, k), false, false);
   if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
   out.unstable = UnstableOf(e.values, plant.T, tolerance);
-  int clear = 0;
+  int clear = 0, in_cone = 0;  // in_cone: roots, conjugates both
   std::vector<cd> cone;
   for (long i = 0; i < e.values.size(); ++i) {
     const cd l = ContinuousPole(e.values(i), plant.T);
     const double d = DampingRatioOf(l);
     if (d < -zc) ++clear;
+    if (std::abs(d) <= zc) ++in_cone;
     if (std::abs(d) <= zc && l.imag() >= 0) cone.push_back(l);
   }
   if (clear > 0 || cone.empty()) return out;  // decided by the roots outside the cone
   if (!refine) {                              // no full model to refine on: reported
-    out.close_calls = report_close_calls && out.unstable == 0 ? static_cast<int>(cone.size()) : 0;
+    out.close_calls = report_close_calls && out.unstable == 0 ? in_cone : 0;
     return out;
   }
   const Descriptor d = full();

@@ -298,6 +298,18 @@ bool HasStaticLoad(const Study& study) {
 
 void ClosedLoopVerdictWarnings(const RunResults& res, std::vector<std::string>* warnings) {
   const StabilityOverSpeed v = SummariseStability(res.closed_loop_speeds, res.stability);
+  int close_calls = 0, close_speeds = 0;
+  for (const StabilityMetrics& s : res.stability)
+    if (s.close_calls > 0) {
+      close_calls = std::max(close_calls, s.close_calls);
+      ++close_speeds;
+    }
+  if (close_calls > 0)
+    warnings->push_back(fmt::format(
+        "closed loop: stable, but at {} speed(s) up to {} root(s) lie within damping ratio {:g} "
+        "of the boundary; the exact sampled-data loop has no full model to refine them on, so "
+        "the reduced model decided them (check with more modes or the delay model)",
+        close_speeds, close_calls, kCloseCallDamping));
   if (res.closed_loop_counted) {
     if (!v.stable)
       warnings->push_back(fmt::format(
@@ -416,6 +428,7 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
   const std::vector<ControllerBlocks> k = AnalysedControllerBlocks(solver, def.controllers, omega);
   StabilityCountOptions co;
   co.w_ref = 2.0 * kPi * solver.band_hz();
+  co.unstable_tolerance = solver.options().unstable_tolerance;
   StabilityMetrics s;
   s.spectral_abscissa = s.min_damping_ratio = s.min_logdec = s.max_stable_freq_hz =
       std::numeric_limits<double>::quiet_NaN();

@@ -106,5 +106,43 @@ TEST(RootLocus, OneVariableSweepWritesTheRootLocus) {
   EXPECT_EQ(matched, modes.size());
 }
 
+// A stable sampled-data design with roots within damping 1e-3 of the
+// boundary (the scan's Kp 6, Kd 0: one pair, two roots, at 8000 rpm) reports them, the same
+// per speed by the eigen-analysis of a single run and by the counted verdict
+// of a sweep (the count below damping 1e-3 against the count at the
+// boundary: an independent method on the same model), with a run warning.
+TEST(RootLocus, SampledDataCloseCallsAreReported) {
+  const std::string study = SourcePath("studies/flywheel_rootlocus.yaml");
+  const Study st = LoadStudy(study, {"controllers.0.kp=6", "controllers.0.kd=0"});
+  const RunResults res = RunAnalyses(st);
+  ASSERT_EQ(res.stability.size(), 6u);
+  std::vector<int> eigen;
+  for (const auto& s : res.stability) {
+    EXPECT_TRUE(s.stable);
+    eigen.push_back(s.close_calls);
+  }
+  EXPECT_EQ(eigen, (std::vector<int>{0, 0, 2, 0, 0, 0}));
+  bool warned = false;
+  for (const auto& w : res.warnings)
+    warned |= w.find("within damping ratio 0.001") != std::string::npos;
+  EXPECT_TRUE(warned);
+
+  // The sweep: the first candidate (Kp 6, a plant's first design) is decided
+  // by its eigenvalues, the second (Kp 6.0001) by the count.
+  TempDir dir;
+  const auto r = RunCli("run " + study + " --out " + dir.File("rl") +
+                        " --jobs 1 --set sweep.variables.kp.from=6 "
+                        "--set sweep.variables.kp.to=6.0001 --set sweep.variables.kp.points=2 "
+                        "--set sweep.variables.kd.to=0 --set sweep.variables.kd.points=1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto map = ReadCsv(dir.File("rl/stability_map.csv"));
+  ASSERT_EQ(map[0].back(), "close_calls");
+  std::vector<int> first, counted;
+  for (size_t i = 1; i < map.size(); ++i)
+    (map[i][0] == "6" ? first : counted).push_back(std::stoi(map[i].back()));
+  EXPECT_EQ(first, eigen);
+  EXPECT_EQ(counted, eigen);
+}
+
 }  // namespace
 }  // namespace ambsynth

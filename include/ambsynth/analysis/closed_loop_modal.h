@@ -159,7 +159,7 @@ struct StabilityMetrics {
   /// A stable verdict's roots within kCloseCallDamping (analysis/full_refine.h)
   /// of the boundary that the reduced model decided because there is no full
   /// model to refine them on (the exact sampled-data loop); continuous loops
-  /// refine theirs on the full model (0 here).
+  /// refine theirs on the full model (0 here). Roots: a complex pair counts 2.
   int close_calls = 0;
 };
 
