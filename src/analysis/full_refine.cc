@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 
+#include "ambsynth/analysis/modal.h"
+
 namespace ambsynth {
 namespace {
 
@@ -28,16 +30,6 @@ constexpr double kSafety = 10.0;   // |Re lambda| against the bound
 Eigen::MatrixXcd Orthonormal(const Eigen::MatrixXcd& X) {
   Eigen::HouseholderQR<Eigen::MatrixXcd> qr(X);
   return qr.householderQ() * Eigen::MatrixXcd::Identity(X.rows(), X.cols());
-}
-
-double Norm1(const SparseMatrixD& m) {
-  double best = 0.0;
-  for (int k = 0; k < m.outerSize(); ++k) {
-    double s = 0.0;
-    for (SparseMatrixD::InnerIterator it(m, k); it; ++it) s += std::abs(it.value());
-    best = std::max(best, s);
-  }
-  return best;
 }
 
 // Subspace inverse iteration X <- orth(lu^-1 (E X)) from a fixed start.
@@ -79,7 +71,7 @@ std::vector<RefinedRoot> RefineOnFullModel(const Descriptor& full, const std::ve
   const long n = full.A.rows();
   const SparseMatrixC E = full.E.cast<cd>(), A = full.A.cast<cd>();
   const SparseMatrixC Et = SparseMatrixC(E.adjoint()), At = SparseMatrixC(A.adjoint());
-  const double nE = Norm1(full.E), nA = Norm1(full.A);
+  const double nE = OneNorm(full.E), nA = OneNorm(full.A);
 
   // Clusters of nearby roots (chained), in order of frequency.
   std::vector<size_t> order(reduced.size());

@@ -86,8 +86,6 @@ double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double rotation
   return std::norm(dot) / (na * nb);
 }
 
-namespace {
-
 double OneNorm(const SparseMatrixD& a) {
   double best = 0.0;
   for (int k = 0; k < a.outerSize(); ++k) {
@@ -97,6 +95,8 @@ double OneNorm(const SparseMatrixD& a) {
   }
   return best;
 }
+
+namespace {
 
 SparseMatrixC Quadratic(const SparseMatrixD& M, const SparseMatrixD& D, const SparseMatrixD& K,
                         cd lambda) {

@@ -588,34 +588,13 @@ int StabilityCounter::base_unstable() const { return impl_->contours.front().z0;
 int StabilityCounter::base_states() const { return impl_->states; }
 const LoopPlant& StabilityCounter::plant() const { return impl_->plant; }
 
-int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
-                    double tolerance) {
-  std::vector<StateSpace> series;
-  for (const ControllerBlocks& c : k) {
-    if (c.empty()) throw std::invalid_argument("EigenvalueCount: an empty controller chain");
-    StateSpace g = c.front();
-    for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
-    series.push_back(std::move(g));
-  }
-  Eigen::MatrixXd A, B;
-  CloseAtControllers(plant, series, &A, &B);
-  const GeneralEigenResult e = GeneralEigen(A, false, false);
-  if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
-  int n = 0;
-  for (long i = 0; i < e.values.size(); ++i) {
-    const cd l = ContinuousPole(e.values(i), plant.T);
-    if (l.real() > tolerance * std::abs(l)) ++n;
-  }
-  return n;
-}
-
 namespace {
 
 // The closed loop of `plant` and `k` (the chains in series per axis).
 Eigen::MatrixXd ClosedLoopOf(const LoopPlant& plant, const std::vector<ControllerBlocks>& k) {
   std::vector<StateSpace> series;
   for (const ControllerBlocks& c : k) {
-    if (c.empty()) throw std::invalid_argument("a controller chain is empty");
+    if (c.empty()) throw std::invalid_argument("EigenvalueCount: an empty controller chain");
     StateSpace g = c.front();
     for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
     series.push_back(std::move(g));
@@ -635,6 +614,13 @@ int UnstableOf(const Eigen::VectorXcd& values, double T, double tolerance) {
 }
 
 }  // namespace
+
+int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+                    double tolerance) {
+  const GeneralEigenResult e = GeneralEigen(ClosedLoopOf(plant, k), false, false);
+  if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
+  return UnstableOf(e.values, plant.T, tolerance);
+}
 
 DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant,
                          const std::vector<ControllerBlocks>& k,

@@ -165,6 +165,10 @@ double Mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, double rotation
 /// Speed-independent modal basis and projected matrices of a structure; then
 /// Solve(Omega) per speed. Immutable after construction: Solve is const and
 /// may run on several threads.
+/// The 1-norm (largest column sum of |a_ij|) of a sparse matrix: the scale of
+/// the backward errors here and in analysis/full_refine.h.
+double OneNorm(const SparseMatrixD& a);
+
 class ModalSolver {
  public:
   /// Builds the basis for the model's K (or for `K_full`, full size, when
