@@ -297,6 +297,13 @@ void BlockPoles(const StateSpace& g, std::vector<cd>* out) {
   }
 }
 
+// A chain's blocks as one system (first block first; c not empty).
+StateSpace InSeries(const ControllerBlocks& c) {
+  StateSpace g = c.front();
+  for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
+  return g;
+}
+
 bool BlocksFit(const ControllerBlocks& c) {
   for (const StateSpace& b : c)
     if (b.states() > kMaxBlock) return false;
@@ -477,9 +484,7 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
                        kMaxBlock));
       return;
     }
-    StateSpace g = c.front();
-    for (size_t k = 1; k < c.size(); ++k) g = Series(g, c[k]);
-    series.push_back(std::move(g));
+    series.push_back(InSeries(c));
     Chain ch;
     for (const StateSpace& b : c) ch.blocks.emplace_back(b);
     m.base.push_back(std::move(ch));
@@ -595,9 +600,7 @@ Eigen::MatrixXd ClosedLoopOf(const LoopPlant& plant, const std::vector<Controlle
   std::vector<StateSpace> series;
   for (const ControllerBlocks& c : k) {
     if (c.empty()) throw std::invalid_argument("EigenvalueCount: an empty controller chain");
-    StateSpace g = c.front();
-    for (size_t i = 1; i < c.size(); ++i) g = Series(g, c[i]);
-    series.push_back(std::move(g));
+    series.push_back(InSeries(c));
   }
   Eigen::MatrixXd A, B;
   CloseAtControllers(plant, series, &A, &B);
