@@ -10,8 +10,10 @@ bash scripts/setup.sh
 ./build/tests/bench_sweep --benchmark_counters_tabular=true "$@"
 # One closed-loop verdict after a controller change, a geometry change and
 # with nothing cached, against dense dgeevx of the full matrix (speedup_min:
-# target >= 1000 after a controller change, >= 50 after a geometry change;
-# ratio_to_solve <= 1 for an isolated design).
+# target >= 1000 after a controller change, >= 50 after a geometry change
+# (GeometryChangePorts, the continuous delay model; GeometryChange: the
+# sampled-data loop, which admits no low-rank update); ratio_to_solve <= 1
+# for an isolated design).
 OPENBLAS_NUM_THREADS=1 ./build/tests/bench_verdict --benchmark_counters_tabular=true "$@"
 # The seed's whole root-locus search (24,786 verdicts) in wall time, against
 # the eigen verdict on a 6 x 6 share of the same grid measured in this run

@@ -525,6 +525,22 @@ LoopPlant ClosedLoopModalSolver::Plant(double omega, int m) const {
   return p;
 }
 
+LoopPlant ClosedLoopModalSolver::PortPlant(double omega, int m) const {
+  if (sampled())
+    throw std::invalid_argument(
+        "the port form is continuous: the exact sampled-data loop samples the actuators too");
+  if (m <= 0) m = n_;
+  m = std::min(m, n_check_);
+  const ClosedLoopBlocks loop = AssemblePortPlant(def_, omega);
+  LoopPlant p;
+  p.structural_modes = m;
+  p.ports = true;
+  p.A = Reduce(loop, m, &p.B, &p.C);
+  for (int k = 0; k < 2 * m; ++k) p.states.push_back({"plant", "", "structure"});
+  for (const auto& w : loop.w_states) p.states.push_back(w);
+  return p;
+}
+
 std::vector<StateSpace> ClosedLoopModalSolver::Controllers(
     const std::vector<ControllerSpec>& controllers, double omega) const {
   const bool sampled = IsSampledData(controllers) && !options_.delay_model;

@@ -241,12 +241,14 @@ struct Block {
       for (int q = i + 1; q < n; ++q) v[i] -= M[i + n * q] * v[q];
       v[i] *= Inv(M[i + n * i]);
     }
-    // w: the same factors on v (the row swaps in their order, then L, then U).
+    // w: the same factors on v: every row swap first (L's columns were
+    // permuted by the later swaps, as LAPACK's getrf leaves them), then L,
+    // then U.
     for (int i = 0; i < n; ++i) w[i] = v[i];
-    for (int k = 0; k < n; ++k) {
+    for (int k = 0; k < n; ++k)
       if (perm[k] != k) std::swap(w[k], w[perm[k]]);
+    for (int k = 0; k < n; ++k)
       for (int i = k + 1; i < n; ++i) w[i] -= M[i + n * k] * w[k];
-    }
     for (int i = n - 1; i >= 0; --i) {
       for (int q = i + 1; q < n; ++q) w[i] -= M[i + n * q] * w[q];
       w[i] *= Inv(M[i + n * i]);
@@ -329,6 +331,86 @@ cd ContinuousPole(cd p, double T) {
   return cd(std::log(r) / T, std::arg(p) / T);
 }
 
+bool SameSystem(const StateSpace& x, const StateSpace& y) {
+  return x.A.rows() == y.A.rows() && x.B.cols() == y.B.cols() && x.C.rows() == y.C.rows() &&
+         x.A == y.A && x.B == y.B && x.C == y.C && x.D == y.D;
+}
+
+// An actuator (3 inputs, 1 output) as its three SISO entries.
+struct ActuatorRow {
+  std::vector<Block> entries;
+  explicit ActuatorRow(const StateSpace& a) {
+    for (int c = 0; c < 3; ++c) entries.emplace_back(StateSpace{a.A, a.B.col(c), a.C, a.D.col(c)});
+  }
+  void Eval(cd x, cd* g, cd* dg) const {
+    for (int c = 0; c < 3; ++c) entries[c].Eval(x, &g[c], &dg[c]);
+  }
+};
+
+bool ActuatorFits(const StateSpace& a) {
+  return a.inputs() == 3 && a.outputs() == 1 && a.states() <= kMaxBlock &&
+         a.B.rows() == a.states() && a.C.cols() == a.states();
+}
+
+// The closed loop of a plant and its controllers (and, port form, actuators).
+Eigen::MatrixXd CloseLoop(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+                          const std::vector<StateSpace>* actuators) {
+  std::vector<StateSpace> series;
+  for (const ControllerBlocks& c : k) {
+    if (c.empty()) throw std::invalid_argument("a closed loop with an empty controller chain");
+    series.push_back(InSeries(c));
+  }
+  if (!plant.ports) {
+    Eigen::MatrixXd A, B;
+    CloseAtControllers(plant, series, &A, &B);
+    return A;
+  }
+  const int na = static_cast<int>(k.size()), np = static_cast<int>(plant.A.rows());
+  if (!actuators || static_cast<int>(actuators->size()) != na || plant.B.cols() != na ||
+      plant.C.rows() != 3 * na)
+    throw std::invalid_argument("a port-form loop needs one controller and actuator per axis");
+  // H_j, inputs [e, r, r'], output F: the controller's output drives the
+  // actuator's first input.
+  std::vector<StateSpace> h(na);
+  int n = np;
+  for (int j = 0; j < na; ++j) {
+    const StateSpace& c = series[j];
+    const StateSpace& a = (*actuators)[j];
+    const int nc = c.states(), nt = a.states();
+    StateSpace& g = h[j];
+    g.A = Eigen::MatrixXd::Zero(nc + nt, nc + nt);
+    g.B = Eigen::MatrixXd::Zero(nc + nt, 3);
+    g.C = Eigen::MatrixXd::Zero(1, nc + nt);
+    g.D = Eigen::MatrixXd::Zero(1, 3);
+    g.A.topLeftCorner(nc, nc) = c.A;
+    g.A.block(nc, 0, nt, nc) = a.B.col(0) * c.C;
+    g.A.bottomRightCorner(nt, nt) = a.A;
+    g.B.block(0, 0, nc, 1) = c.B;
+    g.B.block(nc, 0, nt, 1) = a.B.col(0) * c.D(0, 0);
+    g.B.block(nc, 1, nt, 2) = a.B.rightCols(2);
+    g.C.leftCols(nc) = a.D(0, 0) * c.C;
+    g.C.rightCols(nt) = a.C;
+    g.D(0, 0) = a.D(0, 0) * c.D(0, 0);
+    g.D.rightCols(2) = a.D.rightCols(2);
+    n += nc + nt;
+  }
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  A.topLeftCorner(np, np) = plant.A;
+  int x0 = np;
+  for (int j = 0; j < na; ++j) {
+    const StateSpace& g = h[j];
+    const int m = g.states();
+    Eigen::MatrixXd Y(3, np);  // [e_j; r_j; r_j'] = Y x
+    for (int c = 0; c < 3; ++c) Y.row(c) = plant.C.row(c * na + j);
+    A.topLeftCorner(np, np) += plant.B.col(j) * (g.D * Y);
+    A.block(0, x0, np, m) = plant.B.col(j) * g.C;
+    A.block(x0, 0, m, np) = g.B * Y;
+    A.block(x0, x0, m, m) = g.A;
+    x0 += m;
+  }
+  return A;
+}
+
 }  // namespace
 
 struct StabilityCounter::Impl {
@@ -336,6 +418,7 @@ struct StabilityCounter::Impl {
   LoopPlant plant;
   double T = 0.0;  // sample period; 0: continuous
   int na = 0;      // axes
+  int p = 1;       // plant outputs per axis (3: the port form, [e; r; r'])
   bool ok = true;
   std::string message;
   int states = 0;
@@ -343,6 +426,8 @@ struct StabilityCounter::Impl {
   Eigen::MatrixXcd residues;  // kept x (na * na), column-major T entries
   std::vector<Chain> base;    // per axis
   std::vector<ControllerBlocks> base_blocks;
+  std::vector<StateSpace> base_act;  // port form: per axis
+  std::vector<ActuatorRow> base_rows;
   struct Entry {
     Eigen::VectorXcd T, dT, K, dK;
   };
@@ -441,7 +526,17 @@ struct StabilityCounter::Impl {
   }
   // K0 of every axis (entries 0..na-1) and the series after its first block
   // (na..2na-1; a design that changes only that block, the P + I + D, shares it).
+  // Port form: K0 (0..na-1) and the actuator's row (na + 3 j + c).
   void BaseK(cd x, Eigen::VectorXcd* K, Eigen::VectorXcd* dK) const {
+    if (p == 3) {
+      K->resize(4 * na);
+      dK->resize(4 * na);
+      for (int j = 0; j < na; ++j) {
+        base[j].Eval(x, &(*K)(j), &(*dK)(j));
+        base_rows[j].Eval(x, &(*K)(na + 3 * j), &(*dK)(na + 3 * j));
+      }
+      return;
+    }
     K->resize(2 * na);
     dK->resize(2 * na);
     for (int j = 0; j < na; ++j) {
@@ -456,45 +551,91 @@ struct StabilityCounter::Impl {
   }
 };
 
+StabilityCounter::StabilityCounter(LoopPlant ports, std::vector<AxisDesign> base,
+                                   StabilityCountOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->opt = options;
+  std::vector<ControllerBlocks> k;
+  std::vector<StateSpace> a;
+  for (AxisDesign& d : base) {
+    k.push_back(std::move(d.controller));
+    a.push_back(std::move(d.actuator));
+  }
+  if (!ports.ports) {
+    impl_->ok = false;
+    impl_->message = "a design per axis needs a port-form plant";
+    return;
+  }
+  Init(std::move(ports), std::move(k), std::move(a));
+}
+
 StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks> base,
                                    StabilityCountOptions options)
     : impl_(std::make_unique<Impl>()) {
+  impl_->opt = options;
+  if (plant.ports) {
+    impl_->ok = false;
+    impl_->message = "a port-form plant needs a design (controller and actuator) per axis";
+    return;
+  }
+  Init(std::move(plant), std::move(base), {});
+}
+
+void StabilityCounter::Init(LoopPlant plant, std::vector<ControllerBlocks> base,
+                            std::vector<StateSpace> actuators) {
   Impl& m = *impl_;
-  m.opt = options;
   m.T = plant.T;
   m.plant = plant;
   m.na = static_cast<int>(base.size());
+  m.p = plant.ports ? 3 : 1;
   const auto fail = [&m](std::string why) {
     m.ok = false;
     m.message = std::move(why);
   };
-  if (m.na == 0 || m.na > kMaxAxes || plant.B.cols() != m.na || plant.C.rows() != m.na) {
-    fail(fmt::format("{} controller axes (1 to {} with one plant input and output each)", m.na,
-                     kMaxAxes));
+  if (m.na == 0 || m.na > kMaxAxes || plant.B.cols() != m.na || plant.C.rows() != m.p * m.na) {
+    fail(fmt::format("{} controller axes (1 to {} with one plant input and {} output(s) each)",
+                     m.na, kMaxAxes, m.p));
     return;
+  }
+  if (m.p == 3) {
+    if (m.T > 0) {
+      fail("a port-form plant is continuous");
+      return;
+    }
+    if (static_cast<int>(actuators.size()) != m.na) {
+      fail(fmt::format("{} actuators for {} axes", actuators.size(), m.na));
+      return;
+    }
+    for (const StateSpace& a : actuators) {
+      if (!ActuatorFits(a)) {
+        fail(fmt::format("an actuator that is not 3 inputs, 1 output and at most {} states",
+                         kMaxBlock));
+        return;
+      }
+      m.base_rows.emplace_back(a);
+    }
+    m.base_act = std::move(actuators);
   }
   if (m.T <= 0 && !(m.opt.w_ref > 0)) {
     fail("continuous loop without a reference frequency");
     return;
   }
-  std::vector<StateSpace> series;
   for (const ControllerBlocks& c : base) {
     if (c.empty() || !BlocksFit(c)) {
       fail(fmt::format("a controller chain that is empty or has a block of more than {} states",
                        kMaxBlock));
       return;
     }
-    series.push_back(InSeries(c));
     Chain ch;
     for (const StateSpace& b : c) ch.blocks.emplace_back(b);
     m.base.push_back(std::move(ch));
   }
   m.base_blocks = base;
-  Eigen::MatrixXd A0, Binj;
-  CloseAtControllers(plant, series, &A0, &Binj);
+  const Eigen::MatrixXd A0 = CloseLoop(plant, base, &m.base_act);
   const int n = static_cast<int>(A0.rows()), np = static_cast<int>(plant.A.rows());
+  const int ne = m.p * m.na;  // T0 rows
   m.states = n;
-  Eigen::MatrixXd Bc = Eigen::MatrixXd::Zero(n, m.na), Cc = Eigen::MatrixXd::Zero(m.na, n);
+  Eigen::MatrixXd Bc = Eigen::MatrixXd::Zero(n, m.na), Cc = Eigen::MatrixXd::Zero(ne, n);
   Bc.topRows(np) = plant.B;
   Cc.leftCols(np) = plant.C;
   const GeneralEigenResult e = GeneralEigen(A0, true, false);
@@ -518,14 +659,14 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
   // a repeated eigenvalue (x and y alike at standstill) leaves unpaired.
   const Eigen::MatrixXcd CR = Cc.cast<cd>() * e.vectors;
   const Eigen::MatrixXcd RB = e.vectors.partialPivLu().solve(Bc.cast<cd>());
-  Eigen::MatrixXcd res(n, m.na * m.na);
+  Eigen::MatrixXcd res(n, ne * m.na);
   Eigen::VectorXd rnorm(n);
   for (int k = 0; k < n; ++k) {
     const cd l = ContinuousPole(e.values(k), m.T);
     for (Impl::Contour& c : m.contours)
       if (m.Outside(c, l)) ++c.z0;
     Eigen::MatrixXcd Rk = CR.col(k) * RB.row(k);
-    res.row(k) = Eigen::Map<Eigen::RowVectorXcd>(Rk.data(), m.na * m.na);
+    res.row(k) = Eigen::Map<Eigen::RowVectorXcd>(Rk.data(), ne * m.na);
     rnorm(k) = res.row(k).cwiseAbs().maxCoeff();
     if (!std::isfinite(rnorm(k))) {
       fail("a defective eigenvalue of the base loop (residue not finite)");
@@ -537,7 +678,7 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
   for (int k = 0; k < n; ++k)
     if (rnorm(k) > 1e-15 * rmax) kept.push_back(k);
   m.poles.resize(static_cast<long>(kept.size()));
-  m.residues.resize(static_cast<long>(kept.size()), m.na * m.na);
+  m.residues.resize(static_cast<long>(kept.size()), ne * m.na);
   for (size_t i = 0; i < kept.size(); ++i) {
     m.poles(static_cast<long>(i)) = e.values(kept[i]);
     m.residues.row(static_cast<long>(i)) = res.row(kept[i]);
@@ -555,9 +696,10 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
                         m.contours[c].damping, l.imag() / (2.0 * kPi));
       }
   }
-  for (const ControllerBlocks& c : base) {
+  for (int j = 0; j < m.na; ++j) {
     std::vector<cd> poles;
-    for (const StateSpace& b : c) BlockPoles(b, &poles);
+    for (const StateSpace& b : base[j]) BlockPoles(b, &poles);
+    if (m.p == 3) BlockPoles(m.base_act[j], &poles);
     for (const cd p : poles) {
       const cd l = ContinuousPole(p, m.T);
       for (Impl::Contour& ct : m.contours)
@@ -574,7 +716,7 @@ StabilityCounter::StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks
         Cc.cast<cd>() * Eigen::PartialPivLU<Eigen::MatrixXcd>(Mx).solve(Bc.cast<cd>());
     Eigen::VectorXcd Tv, dTv;
     m.BaseT(x, &Tv, &dTv);
-    const Eigen::MatrixXcd pr = Eigen::Map<const Eigen::MatrixXcd>(Tv.data(), m.na, m.na);
+    const Eigen::MatrixXcd pr = Eigen::Map<const Eigen::MatrixXcd>(Tv.data(), ne, m.na);
     const double err = (pr - direct).norm() / std::max(direct.norm(), 1e-300);
     if (!(err <= 1e-5)) {
       fail(
@@ -592,20 +734,9 @@ const std::string& StabilityCounter::message() const { return impl_->message; }
 int StabilityCounter::base_unstable() const { return impl_->contours.front().z0; }
 int StabilityCounter::base_states() const { return impl_->states; }
 const LoopPlant& StabilityCounter::plant() const { return impl_->plant; }
+bool StabilityCounter::ports() const { return impl_->p == 3; }
 
 namespace {
-
-// The closed loop of `plant` and `k` (the chains in series per axis).
-Eigen::MatrixXd ClosedLoopOf(const LoopPlant& plant, const std::vector<ControllerBlocks>& k) {
-  std::vector<StateSpace> series;
-  for (const ControllerBlocks& c : k) {
-    if (c.empty()) throw std::invalid_argument("EigenvalueCount: an empty controller chain");
-    series.push_back(InSeries(c));
-  }
-  Eigen::MatrixXd A, B;
-  CloseAtControllers(plant, series, &A, &B);
-  return A;
-}
 
 int UnstableOf(const Eigen::VectorXcd& values, double T, double tolerance) {
   int n = 0;
@@ -618,23 +749,35 @@ int UnstableOf(const Eigen::VectorXcd& values, double T, double tolerance) {
 
 }  // namespace
 
-int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
-                    double tolerance) {
-  const GeneralEigenResult e = GeneralEigen(ClosedLoopOf(plant, k), false, false);
+namespace {
+
+void SplitDesign(const std::vector<AxisDesign>& design, std::vector<ControllerBlocks>* k,
+                 std::vector<StateSpace>* a) {
+  for (const AxisDesign& d : design) {
+    k->push_back(d.controller);
+    a->push_back(d.actuator);
+  }
+}
+
+int EigenCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+               const std::vector<StateSpace>* a, double tolerance) {
+  const GeneralEigenResult e = GeneralEigen(CloseLoop(plant, k, a), false, false);
   if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
   return UnstableOf(e.values, plant.T, tolerance);
 }
 
-DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant,
-                         const std::vector<ControllerBlocks>& k,
-                         const std::function<Descriptor()>& full, bool report_close_calls,
-                         double tolerance) {
+// DecideCount (header) for a count at a damping ratio (null: no counter) and
+// the closed loop's matrix.
+DecidedCount Decide(const std::function<StabilityCount(double)>* counter, const LoopPlant& plant,
+                    const std::function<Eigen::MatrixXd()>& closed,
+                    const std::function<Descriptor()>& full, bool report_close_calls,
+                    double tolerance) {
   DecidedCount out;
   const auto note = [&out](std::string why) {
     if (out.reason.empty()) out.reason = std::move(why);
   };
   const auto count = [&](double damping, StabilityCount* c) {
-    *c = counter->Count(k, damping);
+    *c = (*counter)(damping);
     ++out.counts;
     out.points += c->points;
     if (!c->certified) note(fmt::format("count below damping {:g}: {}", damping, c->reason));
@@ -678,7 +821,7 @@ DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant
   }
   // The reduced loop's eigenvalues.
   out.reduced_eigen = true;
-  const GeneralEigenResult e = GeneralEigen(ClosedLoopOf(plant, k), false, false);
+  const GeneralEigenResult e = GeneralEigen(closed(), false, false);
   if (e.info != 0) throw std::runtime_error(fmt::format("dgeevx failed (info {})", e.info));
   out.unstable = UnstableOf(e.values, plant.T, tolerance);
   int clear = 0, in_cone = 0;  // in_cone: roots, conjugates both
@@ -721,8 +864,83 @@ DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant
   return out;
 }
 
+}  // namespace
+
+int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
+                    double tolerance) {
+  if (plant.ports)
+    throw std::invalid_argument("EigenvalueCount: a port-form plant needs a design per axis");
+  return EigenCount(plant, k, nullptr, tolerance);
+}
+
+int EigenvalueCount(const LoopPlant& ports, const std::vector<AxisDesign>& design,
+                    double tolerance) {
+  std::vector<ControllerBlocks> k;
+  std::vector<StateSpace> a;
+  SplitDesign(design, &k, &a);
+  return EigenCount(ports, k, &a, tolerance);
+}
+
+Eigen::MatrixXd CloseAtPorts(const LoopPlant& ports, const std::vector<AxisDesign>& design) {
+  std::vector<ControllerBlocks> k;
+  std::vector<StateSpace> a;
+  SplitDesign(design, &k, &a);
+  return CloseLoop(ports, k, &a);
+}
+
+DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant,
+                         const std::vector<ControllerBlocks>& k,
+                         const std::function<Descriptor()>& full, bool report_close_calls,
+                         double tolerance) {
+  const std::function<StabilityCount(double)> count = [&](double d) {
+    return counter->Count(k, d);
+  };
+  return Decide(
+      counter ? &count : nullptr, plant, [&] { return CloseLoop(plant, k, nullptr); }, full,
+      report_close_calls, tolerance);
+}
+
+DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& ports,
+                         const std::vector<AxisDesign>& design,
+                         const std::function<Descriptor()>& full, bool report_close_calls,
+                         double tolerance) {
+  std::vector<ControllerBlocks> k;
+  std::vector<StateSpace> a;
+  SplitDesign(design, &k, &a);
+  const std::function<StabilityCount(double)> count = [&](double d) {
+    return counter->Count(design, d);
+  };
+  return Decide(
+      counter ? &count : nullptr, ports, [&] { return CloseLoop(ports, k, &a); }, full,
+      report_close_calls, tolerance);
+}
+
 StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k,
                                        double damping) const {
+  if (impl_->ok && impl_->p == 3) {
+    StabilityCount out;
+    out.reason = "a port-form counter counts a design (controller and actuator) per axis";
+    return out;
+  }
+  return CountDesign(k, nullptr, damping);
+}
+
+StabilityCount StabilityCounter::Count(const std::vector<AxisDesign>& design,
+                                       double damping) const {
+  if (impl_->ok && impl_->p != 3) {
+    StabilityCount out;
+    out.reason = "a design per axis needs a port-form counter";
+    return out;
+  }
+  std::vector<ControllerBlocks> k;
+  std::vector<StateSpace> a;
+  SplitDesign(design, &k, &a);
+  return CountDesign(k, &a, damping);
+}
+
+StabilityCount StabilityCounter::CountDesign(const std::vector<ControllerBlocks>& k,
+                                             const std::vector<StateSpace>* acts,
+                                             double damping) const {
   const Impl& m = *impl_;
   StabilityCount out;
   if (!m.ok) {
@@ -752,29 +970,47 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k,
           "a controller chain that is empty or has a block of more than {} states", kMaxBlock);
       return out;
     }
-  // Distinct chains (axes with the same controller share the evaluations).
+  const bool ports = m.p == 3;
+  if (ports != (acts != nullptr) || (ports && static_cast<int>(acts->size()) != na)) {
+    out.reason = fmt::format("{} actuators for {} axes of a {} counter", acts ? acts->size() : 0,
+                             na, ports ? "port-form" : "plain");
+    return out;
+  }
+  if (ports)
+    for (const StateSpace& a : *acts)
+      if (!ActuatorFits(a)) {
+        out.reason = fmt::format("an actuator that is not 3 inputs, 1 output and at most {} states",
+                                 kMaxBlock);
+        return out;
+      }
+  // Distinct designs (axes with the same controller, and actuator, share the
+  // evaluations).
   std::vector<Chain> chains;
+  std::vector<ActuatorRow> rows;  // port form: per distinct design
   std::vector<int> which(na);
   std::vector<int> first;
-  std::vector<int> zk_of;  // unstable poles per distinct chain
+  std::vector<int> zk_of;  // unstable poles per distinct design
   int zk = 0;
   for (int j = 0; j < na; ++j) {
     which[j] = -1;
     for (size_t c = 0; c < first.size(); ++c)
-      if (SameBlocks(k[j], k[first[c]])) which[j] = static_cast<int>(c);
+      if (SameBlocks(k[j], k[first[c]]) && (!ports || SameSystem((*acts)[j], (*acts)[first[c]])))
+        which[j] = static_cast<int>(c);
     if (which[j] < 0) {
       which[j] = static_cast<int>(chains.size());
       first.push_back(j);
       Chain ch;
       for (const StateSpace& b : k[j]) ch.blocks.emplace_back(b);
       chains.push_back(std::move(ch));
+      if (ports) rows.emplace_back((*acts)[j]);
     }
-    if (first[which[j]] != j) {  // the same chain as an earlier axis
+    if (first[which[j]] != j) {  // the same design as an earlier axis
       zk += zk_of[which[j]];
       continue;
     }
     std::vector<cd> poles;
     for (const StateSpace& b : k[j]) BlockPoles(b, &poles);
+    if (ports) BlockPoles((*acts)[j], &poles);
     zk_of.push_back(0);
     for (const cd p : poles) {
       const cd l = ContinuousPole(p, m.T);
@@ -791,14 +1027,24 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k,
 
   // A chain whose blocks after the first are the base's on every axis it
   // serves needs only that first block per point (the series is kept).
-  std::vector<char> tail_shared(chains.size(), 1);
+  // Port form: a design whose controller (actuator) is the base's on every
+  // axis it serves takes its value from the base values.
+  std::vector<char> tail_shared(chains.size(), 1), ctrl_base(chains.size(), 1),
+      act_base(chains.size(), 1);
   for (int j = 0; j < na; ++j) {
     const ControllerBlocks& a = k[j];
     const ControllerBlocks& b = m.base_blocks[j];
+    if (ports) {
+      tail_shared[which[j]] = 0;
+      ctrl_base[which[j]] &= static_cast<char>(SameBlocks(a, b));
+      act_base[which[j]] &= static_cast<char>(SameSystem((*acts)[j], m.base_act[j]));
+      continue;
+    }
     tail_shared[which[j]] &= static_cast<char>(
         a.size() == b.size() && SameBlocks(ControllerBlocks(a.begin() + 1, a.end()),
                                            ControllerBlocks(b.begin() + 1, b.end())));
   }
+  std::vector<cd> av(3 * rows.size()), dav(3 * rows.size());
   struct Val {
     cd f = 1.0, g = 0.0;  // f and d log f / dt
     double hz = 0.0;
@@ -837,12 +1083,49 @@ StabilityCount StabilityCounter::Count(const std::vector<ControllerBlocks>& k,
       K0 = &K0l;
       dK0 = &dK0l;
     }
+    cd M[kMaxAxes * kMaxAxes], Mp[kMaxAxes * kMaxAxes];
+    if (ports) {
+      for (size_t c = 0; c < chains.size(); ++c) {
+        if (!ctrl_base[c]) chains[c].Eval(x, &kv[c], &dkv[c]);
+        if (!act_base[c]) rows[c].Eval(x, &av[3 * c], &dav[3 * c]);
+      }
+      // M = I - (H - H0) T0, T0 (3 na x na) entry (c na + j, l) at
+      // c na + j + 3 na l; H_j = [a_u k, a_r, a_v].
+      const int ne = 3 * na;
+      for (int j = 0; j < na; ++j) {
+        const int c = which[j];
+        const cd k0 = (*K0)(j), dk0 = (*dK0)(j);
+        const cd* a0 = &(*K0)(na + 3 * j);
+        const cd* da0 = &(*dK0)(na + 3 * j);
+        const cd kj = ctrl_base[c] ? k0 : kv[c], dkj = ctrl_base[c] ? dk0 : dkv[c];
+        const cd* a = act_base[c] ? a0 : &av[3 * c];
+        const cd* da = act_base[c] ? da0 : &dav[3 * c];
+        const cd h[3] = {a[0] * kj - a0[0] * k0, a[1] - a0[1], a[2] - a0[2]};
+        const cd dh[3] = {da[0] * kj + a[0] * dkj - da0[0] * k0 - a0[0] * dk0, da[1] - da0[1],
+                          da[2] - da0[2]};
+        for (int l = 0; l < na; ++l) {
+          cd mv = j == l ? 1.0 : 0.0, mp = 0.0;
+          for (int q = 0; q < 3; ++q) {
+            const long i = q * na + j + static_cast<long>(ne) * l;
+            mv -= h[q] * (*Tv)(i);
+            mp -= dh[q] * (*Tv)(i) + h[q] * (*dTv)(i);
+          }
+          M[j + na * l] = mv;
+          Mp[j + na * l] = mp;
+        }
+      }
+      cd tr;
+      DetAndTrace(na, M, Mp, &v->f, &tr);
+      min_abs = std::min(min_abs, std::abs(v->f));
+      v->g = tr * dxdt;
+      return std::isfinite(v->f.real()) && std::isfinite(v->f.imag()) &&
+             std::isfinite(v->g.real()) && std::isfinite(v->g.imag());
+    }
     for (size_t c = 0; c < chains.size(); ++c)
       if (tail_shared[c])
         chains[c].blocks.front().Eval(x, &kv[c], &dkv[c]);  // the first block alone
       else
         chains[c].Eval(x, &kv[c], &dkv[c]);
-    cd M[kMaxAxes * kMaxAxes], Mp[kMaxAxes * kMaxAxes];
     for (int j = 0; j < na; ++j) {
       cd kj = kv[which[j]], dkj = dkv[which[j]];
       if (tail_shared[which[j]]) {
@@ -1005,6 +1288,23 @@ std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolv
                          : ControllerChain(DelayModelController(c), omega);
     for (const ControllerBlock& b : chain) blocks.push_back(b.system);
     out.push_back(std::move(blocks));
+  }
+  return out;
+}
+
+std::vector<AxisDesign> AnalysedAxisDesigns(const ClosedLoopModalSolver& solver,
+                                            const std::vector<BearingSpec>& bearings,
+                                            const std::vector<ControllerSpec>& specs,
+                                            double omega) {
+  if (solver.sampled())
+    throw std::invalid_argument("AnalysedAxisDesigns: the port form is continuous");
+  if (specs.size() != 2 * bearings.size())
+    throw std::invalid_argument("AnalysedAxisDesigns: one controller per bearing axis");
+  const std::vector<ControllerBlocks> k = AnalysedControllerBlocks(solver, specs, omega);
+  std::vector<AxisDesign> out;
+  for (size_t j = 0; j < k.size(); ++j) {
+    const bool same = j % 2 == 1;  // both axes of a bearing share its actuator
+    out.push_back({k[j], same ? out.back().actuator : ActuatorModel(bearings[j / 2])});
   }
   return out;
 }

@@ -32,6 +32,7 @@
 #include "ambsynth/engine/optimize.h"
 #include "ambsynth/engine/progress.h"
 #include "ambsynth/engine/sobol.h"
+#include "ambsynth/magnetics/actuator.h"
 #include "ambsynth/magnetics/bearing.h"
 #include "ambsynth/report/run_output.h"  // SummaryHeader
 #include "ambsynth/report/sweep_output.h"
@@ -106,10 +107,13 @@ nlohmann::json Details(const RunResults& res, bool eigenvalues) {
   }
   if (res.closed_loop_counted) {
     // The evidence of the counted verdicts (analysis/stability_count.h).
-    nlohmann::json c = {
-        {"counts", res.counts.counts},           {"escalated", res.counts.escalated},
-        {"refined", res.counts.refined},         {"full_model", res.counts.full_model},
-        {"close_calls", res.counts.close_calls}, {"points", res.counts.points}};
+    nlohmann::json c = {{"counts", res.counts.counts},
+                        {"escalated", res.counts.escalated},
+                        {"refined", res.counts.refined},
+                        {"full_model", res.counts.full_model},
+                        {"close_calls", res.counts.close_calls},
+                        {"points", res.counts.points},
+                        {"ports", res.counts.ports}};
     if (!res.counts.reasons.empty()) c["reasons"] = res.counts.reasons;
     d["counted"] = c;
   }
@@ -135,13 +139,21 @@ std::vector<StoredEvaluation> WriteTables(const ResultStore& store, const std::s
   return rows;
 }
 
+// Each bearing's Ks in `study` (the basis stiffness of verdict: count).
+std::vector<double> BearingKs(const Study& study) {
+  std::vector<double> out;
+  for (const BearingSpec& b : study.bearings) out.push_back(Actuator(b.actuator).Ks());
+  return out;
+}
+
 // One evaluation: the candidate's values at its variables' paths, then parse,
 // run and publish metrics. Fills `row` (params, metrics, details, status,
 // message, timings); returns the metrics (empty when the evaluation failed).
 std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string& study_file,
                                        const std::vector<SweepVariable>& vars,
                                        const std::vector<double>& x, bool eigenvalues,
-                                       AnalysisCache* cache, StoredEvaluation* row) {
+                                       const std::vector<double>& basis_ks, AnalysisCache* cache,
+                                       StoredEvaluation* row) {
   const auto t0 = std::chrono::system_clock::now();
   const auto s0 = std::chrono::steady_clock::now();
   nlohmann::json params = nlohmann::json::object();
@@ -159,6 +171,9 @@ std::map<std::string, double> Evaluate(const ConfigNode& root, const std::string
     st.fit.enabled = false;
     // A one-variable sweep writes the root locus: eigenvalues, not counts.
     st.closed_loop.evaluation = !eigenvalues;
+    // verdict: count: one basis for every actuator geometry (the base study's Ks).
+    if (st.closed_loop.count && basis_ks.size() == st.bearings.size())
+      st.closed_loop.basis_ks = basis_ks;
     const RunResults res = RunAnalyses(st, cache);
     metrics = Metrics(st, res);
     nlohmann::json mj = nlohmann::json::object();
@@ -508,6 +523,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
                  sum.total, sum.skipped, opt.jobs);
 
   const auto cache = opt.cache ? std::make_unique<AnalysisCache>() : nullptr;
+  const std::vector<double> basis_ks = BearingKs(base);
   Progress progress(fmt::format("sweep '{}'", base.name), static_cast<int>(todo.size()), stderr,
                     isatty(fileno(stderr)) != 0);
   std::atomic<int> ok{0}, failed{0}, finished{0};
@@ -518,7 +534,7 @@ SweepSummary RunSweep(const ConfigNode& root, const std::string& study_file, con
     StoredEvaluation row;
     row.eval_id = id;
     row.worker = worker;
-    Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1,
+    Evaluate(root, study_file, spec.variables, candidates[id], spec.variables.size() == 1, basis_ks,
              cache.get(), &row);
     return row;
   };
@@ -574,7 +590,8 @@ class SequentialEvaluator {
         run_id_(run_id),
         cache_(use_cache ? std::make_unique<AnalysisCache>() : nullptr),
         progress_(progress),
-        sum_(sum) {
+        sum_(sum),
+        basis_ks_(BearingKs(ParseStudy(root, study_file))) {
     for (auto& r : store->Rows(run_id)) stored_[r.eval_id] = r;
   }
   size_t stored() const { return stored_.size(); }
@@ -625,7 +642,7 @@ class SequentialEvaluator {
       StoredEvaluation row;
       row.eval_id = id;
       row.worker = 0;
-      memo_m_ = Evaluate(root_, study_file_, vars_, x, false, cache_.get(), &row);
+      memo_m_ = Evaluate(root_, study_file_, vars_, x, false, basis_ks_, cache_.get(), &row);
       memo_ok_ = row.ok();
       ++(memo_ok_ ? sum_->ok : sum_->failed);
       store_->Insert(run_id_, row);
@@ -642,6 +659,7 @@ class SequentialEvaluator {
   std::unique_ptr<AnalysisCache> cache_;
   Progress* progress_;
   SweepSummary* sum_;
+  std::vector<double> basis_ks_;  // the base study's Ks (verdict: count basis)
   std::map<int, StoredEvaluation> stored_;
   std::map<std::string, std::pair<bool, std::map<std::string, double>>> seen_;
   int next_id_ = 0;

@@ -254,8 +254,13 @@ ClosedLoopSetup MakeClosedLoopSetup(const Study& study, AnalysisCache* cache) {
       const SensorSpec& sn = a == 0 ? bs.sensor_x : bs.sensor_y;
       const double k =
           act.Ki() * bs.amplifier.gain * sn.gain * study.controllers[2 * b + a].kp - act.Ks();
-      // verdict: count: Ks, so that the basis does not depend on the controllers.
-      sp.k(a, a) = !study.closed_loop.count && k > 0 ? k : act.Ks();
+      // verdict: count: Ks, so that the basis does not depend on the
+      // controllers (and the base study's, when the engine gives it, so that
+      // it does not depend on the actuator geometry either).
+      const bool base_ks = study.closed_loop.basis_ks.size() == study.bearings.size();
+      sp.k(a, a) = !study.closed_loop.count && k > 0
+                       ? k
+                       : (base_ks ? study.closed_loop.basis_ks[b] : act.Ks());
     }
     nominal.push_back(sp);
   }
@@ -416,6 +421,28 @@ void RefusedModesWarning(const char* analysis, const std::vector<ModalResult>& r
 
 namespace {
 
+// The port-form plant (ClosedLoopModalSolver::PortPlant) depends on the
+// basis, the speed, the modes, the bearings' nodes and frames, the sensors and
+// the anti-alias filters: not on the actuators, amplifiers or controllers.
+std::string PortPlantKey(const std::string& basis_key, const ClosedLoopDefinition& def,
+                         double omega, int modes) {
+  CacheKey k;
+  k.Add("ports", basis_key).Add("omega", omega).Add("modes", modes);
+  for (const BearingSpec& bs : def.bearings) {
+    k.Add("rotor_node", bs.rotor_node).Add("stator_node", bs.stator_node);
+    k.Add("frame_angle", bs.frame_angle);
+    for (const SensorSpec* sn : {&bs.sensor_x, &bs.sensor_y}) {
+      k.Add("sensor_gain", sn->gain).Add("sensor_bandwidth", sn->bandwidth_hz);
+      k.Add("sensor_node", sn->node).Add("sensor_reference", sn->reference_node);
+      k.Add("sensor_angle", sn->angle);
+    }
+  }
+  for (const ControllerSpec& c : def.controllers)
+    k.Add("anti_alias", c.digital.anti_alias_hz)
+        .Add("anti_alias_order", c.digital.anti_alias_order);
+  return k.text();
+}
+
 // The verdict at `omega` by the certified root count at the retained and the
 // check level (the same two levels and agreement rule as the eigen verdict),
 // each counter cached per plant; close calls (roots within kCloseCallDamping
@@ -453,17 +480,36 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
     // A plant's first design (and every design without a cache) is decided
     // by the eigenvalues of its analysed loop; the counter is built for the
     // second and serves the rest. Close calls go to the full model either way.
+    //
+    // Continuous loops: a design whose plant is new but whose port-form plant
+    // (the loop split at the actuators too) was seen before, another actuator
+    // geometry, is counted on the port-form counter of that plant.
     const std::string key =
         LoopPlantKey(CacheKey().Add("basis", basis_key), def, sampled, omega, m).text();
+    const bool plant_seen = cache && cache->SeenBefore(key);
+    const std::string port_key = sampled ? std::string() : PortPlantKey(basis_key, def, omega, m);
+    const bool ports_seen = !sampled && cache && cache->SeenBefore(port_key);
     std::shared_ptr<const StabilityCounter> counter;
-    if (cache && cache->SeenBefore(key))
+    const bool report = level == 1 || levels[1] <= levels[0];
+    const double tol = solver.options().unstable_tolerance;
+    DecidedCount d;
+    if (plant_seen) {
       counter = cache->GetCounter(key, [&] {
         return std::make_shared<const StabilityCounter>(solver.Plant(omega, m), k, co);
       });
-    const DecidedCount d =
-        DecideCount(counter.get(), counter ? counter->plant() : solver.Plant(omega, m), k, full,
-                    /*report_close_calls=*/level == 1 || levels[1] <= levels[0],
-                    solver.options().unstable_tolerance);
+      d = DecideCount(counter.get(), counter->plant(), k, full, report, tol);
+    } else if (ports_seen) {
+      const std::vector<AxisDesign> design =
+          AnalysedAxisDesigns(solver, def.bearings, def.controllers, omega);
+      counter = cache->GetCounter(port_key, [&] {
+        StabilityCountOptions po = co;
+        po.memo_level = 13;  // 3 rows per axis: the memo is 3x larger per point
+        return std::make_shared<const StabilityCounter>(solver.PortPlant(omega, m), design, po);
+      });
+      d = DecideCount(counter.get(), counter->plant(), design, full, report, tol);
+    } else {
+      d = DecideCount(nullptr, solver.Plant(omega, m), k, full, report, tol);
+    }
     counts[level] = d.unstable;
     s.close_calls = std::max(s.close_calls, d.close_calls);
     if (!counter) continue;
@@ -472,6 +518,7 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
     stats->refined += d.refined;
     if (d.full_eigen) ++stats->full_model;
     stats->close_calls += d.close_calls;
+    if (counter->ports()) ++stats->ports;
     if (d.reduced_eigen) {
       ++stats->escalated;
       if (!d.reason.empty() && stats->reasons.size() < 5)

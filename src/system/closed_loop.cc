@@ -36,6 +36,27 @@ Eigen::VectorXd NodeDirection(const ClosedLoopDefinition& def, int plus, int min
   return t;
 }
 
+// The actuator constants of a bearing's axes (both axes alike): the one
+// place the closed loop and the port split (ActuatorModel) take them from.
+struct ActuatorConstants {
+  double Ki, Ks, R, L, Kpa, Kia, ga, Kb, we;
+};
+ActuatorConstants ActuatorConstantsOf(const BearingSpec& bs) {
+  const Actuator act(bs.actuator);
+  const Amplifier amp(bs.amplifier, act.Resistance(), act.Inductance());
+  ActuatorConstants c;
+  c.Ki = act.Ki();
+  c.Ks = act.Ks();
+  c.R = act.Resistance();
+  c.L = act.Inductance();
+  c.Kpa = amp.LoopGain();
+  c.Kia = c.Kpa * c.R / c.L;
+  c.ga = amp.gain();
+  c.Kb = act.BackEmfCoefficient();
+  c.we = bs.actuator.eddy_current_corner;
+  return c;
+}
+
 }  // namespace
 
 std::vector<SignalInfo> ClosedLoopInputs(const std::vector<BearingSpec>& bearings,
@@ -213,8 +234,7 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
   int nw = 0;
   for (int bi = 0; bi < nb; ++bi) {
     const BearingSpec& bs = def.bearings[bi];
-    const Actuator act(bs.actuator);
-    const Amplifier amp(bs.amplifier, act.Resistance(), act.Inductance());
+    const ActuatorConstants k = ActuatorConstantsOf(bs);
     for (int a = 0; a < 2; ++a) {
       AxisData& d = ax[2 * bi + a];
       d.bearing = bs.name;
@@ -228,17 +248,17 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
                           ? -1
                           : (sn.reference_node >= 0 ? sn.reference_node : bs.stator_node);
       d.s = NodeDirection(def, meas, ref, bs.frame_angle + sn.angle);
-      d.Ki = act.Ki();
-      d.Ks = act.Ks();
-      d.R = act.Resistance();
-      d.L = act.Inductance();
-      d.Kpa = amp.LoopGain();
-      d.Kia = d.Kpa * d.R / d.L;
-      d.ga = amp.gain();
-      d.Kb = act.BackEmfCoefficient();
+      d.Ki = k.Ki;
+      d.Ks = k.Ks;
+      d.R = k.R;
+      d.L = k.L;
+      d.Kpa = k.Kpa;
+      d.Kia = k.Kia;
+      d.ga = k.ga;
+      d.Kb = k.Kb;
       d.Gs = sn.gain;
       d.ws = 2.0 * 3.14159265358979323846 * sn.bandwidth_hz;
-      d.we = bs.actuator.eddy_current_corner;
+      d.we = k.we;
       const ControllerSpec& spec = def.controllers[2 * bi + a];
       d.aaf = AntiAliasFilter(spec.digital);
       d.ctrl = open ? StaticGain(0.0) : RealizeController(DelayModelController(spec), omega);
@@ -450,6 +470,112 @@ ClosedLoopBlocks AssembleClosedLoop(const ClosedLoopDefinition& def, double omeg
     b.Cw.row(i) = rows[i].w;
     b.Du.row(i) = rows[i].u;
   }
+  return b;
+}
+
+StateSpace ActuatorModel(const BearingSpec& bearing) {
+  const ActuatorConstants k = ActuatorConstantsOf(bearing);
+  const StateSpace d = PadeDelay(bearing.amplifier.delay, bearing.amplifier.delay_order);
+  const int nd = d.states(), ic = nd, z = nd + 1, ie = k.we > 0 ? nd + 2 : -1;
+  const int n = nd + (ie >= 0 ? 3 : 2);
+  StateSpace g;
+  g.A = Eigen::MatrixXd::Zero(n, n);
+  g.B = Eigen::MatrixXd::Zero(n, 3);
+  g.C = Eigen::MatrixXd::Zero(1, n);
+  g.D = Eigen::MatrixXd::Zero(1, 3);
+  // The delay: xd' = Ad xd + Bd u, ua = Cd xd + Dd u.
+  g.A.topLeftCorner(nd, nd) = d.A;
+  g.B.block(0, 0, nd, 1) = d.B;
+  // L ic' = Kpa (ga ua - ic) + Kia z - R ic - Kb r';  z' = ga ua - ic.
+  const double cu = k.Kpa * k.ga / k.L;
+  g.A.block(ic, 0, 1, nd) = cu * d.C;
+  g.B(ic, 0) = cu * d.D(0, 0);
+  g.A(ic, ic) = -(k.Kpa + k.R) / k.L;
+  g.A(ic, z) = k.Kia / k.L;
+  g.B(ic, 2) = -k.Kb / k.L;
+  g.A.block(z, 0, 1, nd) = k.ga * d.C;
+  g.B(z, 0) = k.ga * d.D(0, 0);
+  g.A(z, ic) = -1.0;
+  if (ie >= 0) {  // ie' = we (ic - ie)
+    g.A(ie, ic) = k.we;
+    g.A(ie, ie) = -k.we;
+  }
+  // F = Ki ic (ie) + Ks r.
+  g.C(0, ie >= 0 ? ie : ic) = k.Ki;
+  g.D(0, 1) = k.Ks;
+  return g;
+}
+
+ClosedLoopBlocks AssemblePortPlant(const ClosedLoopDefinition& def, double omega) {
+  const ClosedLoopBlocks open = AssembleClosedLoop(def, omega, ControllerForm::kOpen);
+  const int nq = open.nq(), na = 2 * static_cast<int>(def.bearings.size());
+  // The w states kept: everything but the current loops (sensor, anti-alias).
+  std::vector<int> keep, drop;
+  for (int i = 0; i < open.nw(); ++i) {
+    const std::string& blk = open.w_states[i].block;
+    const bool coil = blk.size() >= 8 && blk.compare(blk.size() - 8, 8, ".current") == 0;
+    (coil ? drop : keep).push_back(i);
+  }
+  const auto sub = [](const Eigen::MatrixXd& m, const std::vector<int>& r,
+                      const std::vector<int>& c) {
+    Eigen::MatrixXd out(r.size(), c.size());
+    for (size_t i = 0; i < r.size(); ++i)
+      for (size_t j = 0; j < c.size(); ++j) out(i, j) = m(r[i], c[j]);
+    return out;
+  };
+  std::vector<int> all_q(nq);
+  for (int i = 0; i < nq; ++i) all_q[i] = i;
+  // The kept states must not see the current loops (they are the sensor path).
+  if ((sub(open.Aw, keep, drop).array() != 0.0).any())
+    throw std::logic_error("port plant: a sensor state depends on a current-loop state");
+  ClosedLoopBlocks b;
+  b.omega = omega;
+  b.M = open.M;
+  b.D = open.D;
+  b.Kp = def.K;
+  if (def.Kc.size() > 0) b.Kp += omega * def.Kc;
+  b.Aw = sub(open.Aw, keep, keep);
+  b.Awq = sub(open.Awq, keep, all_q);
+  b.Awv = sub(open.Awv, keep, all_q);
+  for (int i : keep) b.w_states.push_back(open.w_states[i]);
+  const int nw = static_cast<int>(keep.size());
+  b.Fw.resize(nq, nw);  // no force from the sensor path
+  b.Bw = Eigen::MatrixXd::Zero(nw, na);
+  // Inputs: the port forces F_j along t_j (the disp output's row).
+  Triplets tu;
+  std::vector<Eigen::RowVectorXd> t(na);
+  for (int j = 0; j < na; ++j) {
+    const std::string& name = def.bearings[j / 2].name;
+    const int disp = SignalIndex(open.outputs, signal_name::Disp(name, j % 2));
+    t[j] = open.Cq.row(disp);
+    for (int i = 0; i < nq; ++i)
+      if (t[j](i) != 0.0) tu.emplace_back(i, j, t[j](i));
+    b.inputs.push_back({"port." + signal_name::Axis(name, j % 2), "N", "structure"});
+  }
+  b.Fu.resize(nq, na);
+  b.Fu.setFromTriplets(tu.begin(), tu.end());
+  // Outputs: e_j (ctrl_in), r_j, r_j'.
+  b.Cq = Eigen::MatrixXd::Zero(3 * na, nq);
+  b.Cv = Eigen::MatrixXd::Zero(3 * na, nq);
+  b.Cw = Eigen::MatrixXd::Zero(3 * na, nw);
+  b.Du = Eigen::MatrixXd::Zero(3 * na, na);
+  for (int j = 0; j < na; ++j) {
+    const std::string& name = def.bearings[j / 2].name;
+    const int e = SignalIndex(open.outputs, signal_name::CtrlIn(name, j % 2));
+    if ((sub(open.Cw, {e}, drop).array() != 0.0).any() || (open.Cv.row(e).array() != 0.0).any())
+      throw std::logic_error("port plant: a controller input depends on a current-loop state");
+    b.Cq.row(j) = open.Cq.row(e);
+    b.Cw.row(j) = sub(open.Cw, {e}, keep);
+    b.Cq.row(na + j) = t[j];
+    b.Cv.row(2 * na + j) = t[j];
+    b.outputs.push_back(open.outputs[e]);
+  }
+  for (int j = 0; j < na; ++j)
+    b.outputs.push_back(open.outputs[SignalIndex(
+        open.outputs, signal_name::Disp(def.bearings[j / 2].name, j % 2))]);
+  for (int j = 0; j < na; ++j)
+    b.outputs.push_back(
+        {"disp_rate." + signal_name::Axis(def.bearings[j / 2].name, j % 2), "m/s", "structure"});
   return b;
 }
 

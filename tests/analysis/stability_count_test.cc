@@ -3,9 +3,11 @@
 // analysed loop: an independent method on the same model.
 #include "ambsynth/analysis/stability_count.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "ambsynth/linalg/dense_eigen.h"
 #include "testutil/amb_rig.h"
@@ -165,6 +167,115 @@ TEST(StabilityCount, APoleOnTheBoundaryIsNotCounted) {
   const StabilityCount c = counter.Count(k);
   EXPECT_FALSE(c.certified);
   EXPECT_NE(c.reason.find("controller pole on the boundary"), std::string::npos) << c.reason;
+}
+
+// Matches every eigenvalue of `a` to the nearest unused one of `b`: the
+// largest distance relative to max(1, |a_i|).
+double EigenvalueDistance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  const Eigen::VectorXcd a = GeneralEigen(A, false).values, b = GeneralEigen(B, false).values;
+  if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
+  std::vector<bool> used(b.size(), false);
+  double worst = 0.0;
+  for (long i = 0; i < a.size(); ++i) {
+    long best = -1;
+    for (long j = 0; j < b.size(); ++j)
+      if (!used[j] && (best < 0 || std::abs(a(i) - b(j)) < std::abs(a(i) - b(best)))) best = j;
+    used[best] = true;
+    worst = std::max(worst, std::abs(a(i) - b(best)) / std::max(1.0, std::abs(a(i))));
+  }
+  return worst;
+}
+
+// The rig with an amplifier delay and an eddy-current lag (every state of
+// ActuatorModel), continuous.
+Rig PortRig() {
+  Rig r = RigWith(false);
+  r.def.bearings[0].amplifier.delay = 20e-6;
+  r.def.bearings[0].actuator.eddy_current_corner = 2 * 3.14159265358979323846 * 3000.0;
+  return r;
+}
+
+// The port form (the loop split at the actuators too) closed by the
+// controllers and the actuators has the eigenvalues of the plain plant
+// closed by the controllers, for the base geometry and for another one (the
+// plain plant of that geometry built anew).
+TEST(StabilityCount, PortPlantClosedByTheActuatorsIsTheLoop) {
+  const Rig r = PortRig();
+  const RotorModel model(RigModel(r));
+  const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+  ASSERT_TRUE(solver.ok()) << solver.message();
+  const LoopPlant ports = solver.PortPlant(0.0);
+  EXPECT_TRUE(ports.ports);
+  EXPECT_EQ(ports.C.rows(), 6);
+  for (const double turns : {120.0, 90.0}) {
+    ClosedLoopDefinition def = r.def;
+    def.bearings[0].actuator.turns = static_cast<int>(turns);
+    def.bearings[0].actuator.bias_current = turns == 120.0 ? 2.0 : 2.6;
+    const ClosedLoopModalSolver own(model, def, model.K(), ClosedLoopModalOptions{});
+    Eigen::MatrixXd A, B;
+    CloseAtControllers(own.Plant(0.0), own.Controllers(def.controllers, 0.0), &A, &B);
+    const Eigen::MatrixXd P =
+        CloseAtPorts(ports, AnalysedAxisDesigns(solver, def.bearings, def.controllers, 0.0));
+    EXPECT_LE(EigenvalueDistance(P, A), 1e-9) << "turns " << turns;
+  }
+  EXPECT_THROW(ClosedLoopModalSolver(model, RigWith(true).def, model.K(), {}).PortPlant(0.0),
+               std::invalid_argument);
+}
+
+// Over a grid of geometries (turns, bias) and gains, the port-form count
+// against a base design equals the unstable eigenvalues of each design's own
+// plain loop (its actuator inside the plant), at the boundary and at the
+// close-call boundaries.
+TEST(StabilityCount, PortFormCountsGeometryChanges) {
+  const Rig r = PortRig();
+  const RotorModel model(RigModel(r));
+  const ClosedLoopModalSolver solver(model, r.def, model.K(), ClosedLoopModalOptions{});
+  const LoopPlant ports = solver.PortPlant(0.0);
+  const StabilityCounter counter(
+      ports, AnalysedAxisDesigns(solver, r.def.bearings, r.def.controllers, 0.0), Options(solver));
+  ASSERT_TRUE(counter.ok()) << counter.message();
+  EXPECT_TRUE(counter.ports());
+  int stable = 0, unstable = 0;
+  for (const int turns : {80, 120, 160})
+    for (const double bias : {1.2, 2.0, 3.0})
+      for (const double kp : {0.5, 2.0, 5.0, 20.0})
+        for (const double kd : {0.0005, 0.004, 0.03}) {
+          ClosedLoopDefinition def = r.def;
+          def.bearings[0].actuator.turns = turns;
+          def.bearings[0].actuator.bias_current = bias;
+          for (auto& c : def.controllers) {
+            c.kp = kp;
+            c.kd = kd;
+          }
+          const auto design = AnalysedAxisDesigns(solver, def.bearings, def.controllers, 0.0);
+          const ClosedLoopModalSolver own(model, def, model.K(), ClosedLoopModalOptions{});
+          const LoopPlant plain = own.Plant(0.0);
+          const auto k = AnalysedControllerBlocks(own, def.controllers, 0.0);
+          const std::string at = fmt::format("turns {} bias {} kp {} kd {}", turns, bias, kp, kd);
+          const StabilityCount c = counter.Count(design);
+          ASSERT_TRUE(c.certified) << at << ": " << c.reason;
+          // A few hundred points at most: the trapezoid check needs the
+          // right derivative of every block (a wrong one halves on).
+          EXPECT_LT(c.points, 1000) << at;
+          const int ref = EigenvalueCount(plain, k);
+          EXPECT_EQ(c.unstable, ref) << at;
+          EXPECT_EQ(EigenvalueCount(ports, design), ref) << at;
+          (ref == 0 ? stable : unstable)++;
+          for (const double zc : {kCloseCallDamping, -kCloseCallDamping}) {
+            const StabilityCount t = counter.Count(design, zc);
+            ASSERT_TRUE(t.certified) << at << " zc " << zc << ": " << t.reason;
+            EXPECT_EQ(t.unstable, BelowDamping(plain, k, zc)) << at << " zc " << zc;
+          }
+          const DecidedCount d = DecideCount(&counter, ports, design, {});
+          EXPECT_EQ(d.unstable, ref) << at;
+        }
+  EXPECT_GT(stable, 10);
+  EXPECT_GT(unstable, 10);
+  // A plain design on a port-form counter is refused, with the reason.
+  const StabilityCount wrong =
+      counter.Count(AnalysedControllerBlocks(solver, r.def.controllers, 0.0));
+  EXPECT_FALSE(wrong.certified);
+  EXPECT_NE(wrong.reason.find("port-form"), std::string::npos) << wrong.reason;
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include "ambsynth/linalg/dense_eigen.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
+#include "ambsynth/system/closed_loop.h"
 
 namespace {
 
@@ -166,6 +167,83 @@ void BM_Verdict_GeometryChange(benchmark::State& state) {
   state.counters["speedup_min"] = f.dense_s / med;
 }
 BENCHMARK(BM_Verdict_GeometryChange)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// After a geometry change on the continuous loop (the delay model of the
+// same study, the dense reference's own model): the port-form counters
+// (analysis/stability_count.h "Geometry changes": the plant split at the
+// actuators as well, built once per speed as a sweep caches them) count
+// each new geometry's design; close calls go to that geometry's full model.
+void BM_Verdict_GeometryChangePorts(benchmark::State& state) {
+  Fixture& f = Shared();
+  ClosedLoopModalOptions options = f.options;
+  options.delay_model = true;
+  const ClosedLoopModalSolver solver(*f.setup.model, f.setup.def, f.setup.basis_K, options);
+  StabilityCountOptions co;
+  co.w_ref = 2 * kPi * solver.band_hz();
+  const auto base = AnalysedAxisDesigns(solver, f.setup.def.bearings, f.setup.def.controllers, f.w);
+  const StabilityCounter retained(solver.PortPlant(f.w, solver.retained_modes()), base, co);
+  const StabilityCounter check(solver.PortPlant(f.w, solver.check_modes()), base, co);
+  // 40 geometries: turns and bias current each within +-15 % (Latin hypercube).
+  std::mt19937 rng(7);
+  const int n = 40;
+  std::vector<double> a(n), b(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+    b[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+  }
+  std::shuffle(b.begin(), b.end(), rng);
+  std::vector<std::vector<BearingSpec>> geometries;
+  for (int i = 0; i < n; ++i) {
+    std::vector<BearingSpec> g = f.setup.def.bearings;
+    for (auto& bs : g) {
+      bs.actuator.turns = static_cast<int>(std::lround(bs.actuator.turns * (0.85 + 0.3 * a[i])));
+      bs.actuator.bias_current *= 0.85 + 0.3 * b[i];
+    }
+    geometries.push_back(std::move(g));
+  }
+  std::vector<double> per;
+  int uncertified = 0, unstable = 0, refined = 0, escalated = 0;
+  long points = 0;
+  for (auto _ : state) {
+    uncertified = unstable = refined = escalated = 0;
+    points = 0;
+    per.push_back(SecondsOf([&] {
+                    for (const auto& g : geometries) {
+                      ClosedLoopDefinition def = f.setup.def;
+                      def.bearings = g;
+                      const std::function<Descriptor()> full = [&] {
+                        return ToDescriptor(AssembleClosedLoop(def, f.w));
+                      };
+                      const auto k = AnalysedAxisDesigns(solver, g, def.controllers, f.w);
+                      DecidedCount c = DecideCount(&retained, retained.plant(), k, full, false);
+                      points += c.points;
+                      refined += c.refined;
+                      escalated += c.reduced_eigen;
+                      if (!c.reason.empty()) ++uncertified;
+                      if (c.unstable == 0) {
+                        c = DecideCount(&check, check.plant(), k, full, true);
+                        points += c.points;
+                        refined += c.refined;
+                        escalated += c.reduced_eigen;
+                        if (!c.reason.empty()) ++uncertified;
+                      }
+                      if (c.unstable > 0) ++unstable;
+                    }
+                  }) /
+                  n);
+  }
+  const double med = Median(per);
+  state.counters["dense_ms"] = 1e3 * f.dense_s;
+  state.counters["verdict_ms_min"] = 1e3 * *std::min_element(per.begin(), per.end());
+  state.counters["verdict_ms_median"] = 1e3 * med;
+  state.counters["speedup_min"] = f.dense_s / med;
+  state.counters["points_per_verdict"] = static_cast<double>(points) / n;
+  state.counters["unstable"] = unstable;
+  state.counters["refined"] = refined;
+  state.counters["escalated"] = escalated;
+  state.counters["uncertified"] = uncertified;
+}
+BENCHMARK(BM_Verdict_GeometryChangePorts)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 void BM_Verdict_Isolated(benchmark::State& state) {
   Fixture& f = Shared();

@@ -2,7 +2,9 @@
 // (counted verdicts) equals a direct evaluation of the same candidate (the
 // eigen-analysis), and a one-variable sweep writes a root locus equal to the
 // direct closed-loop eigenvalues.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <cmath>
 #include <fstream>
@@ -142,6 +144,78 @@ TEST(RootLocus, SampledDataCloseCallsAreReported) {
     (map[i][0] == "6" ? first : counted).push_back(std::stoi(map[i].back()));
   EXPECT_EQ(first, eigen);
   EXPECT_EQ(counted, eigen);
+}
+
+// A counted sweep over actuator geometry and Kp on the continuous delay model
+// of the flywheel: a design whose actuator geometry is new at a speed is
+// counted in the port form (analysis/stability_count.h "Geometry changes",
+// details.counted.ports), in the basis of the study's own geometry; every
+// candidate's verdict per speed equals a direct run's eigen-analysis of the
+// same candidate (its own basis, its own loop).
+TEST(RootLocus, GeometrySweepCountsOnThePortForm) {
+  TempDir dir;
+  const std::string study = dir.Write(
+      "geometry.yaml", fmt::format(R"(
+study: {{name: geometry_scan, description: counted verdicts over actuator geometry}}
+model: {{include: {}}}
+numerics: {{modes: 107, sampled_data: delay_model}}
+controllers:
+  - include: {}
+    kd: 0.0024 s
+analyses:
+  closed_loop: {{speeds: {{from: 0 rpm, to: 20000 rpm, points: 2}}, verdict: count}}
+sweep:
+  method: grid
+  variables:
+    - name: turns
+      paths: [model.bearings.brg_left.actuator.turns, model.bearings.brg_right.actuator.turns]
+      from: 120
+      to: 140
+      points: 2
+      integer: true
+    - {{name: kp, path: controllers.0.kp, from: 6, to: 14, points: 2}}
+)",
+                                   SourcePath("configs/rotors/flywheel137.yaml"),
+                                   SourcePath("configs/controllers/flywheel_seed002.yaml")));
+  const auto r = RunCli("run " + study + " --out " + dir.File("g") + " --jobs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto map = ReadCsv(dir.File("g/stability_map.csv"));
+  ASSERT_EQ(map.size(), 1u + 4u * 2u);
+  ASSERT_EQ(map[0][0], "turns");
+  int stable = 0;
+  for (size_t i = 1; i < map.size(); i += 2) {
+    const std::string turns = map[i][0], kp = map[i][1];
+    const Study st = LoadStudy(
+        study, {"model.bearings.brg_left.actuator.turns=" + turns,
+                "model.bearings.brg_right.actuator.turns=" + turns, "controllers.0.kp=" + kp});
+    const RunResults res = RunAnalyses(st);
+    ASSERT_EQ(res.stability.size(), 2u);
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_EQ(map[i + s][5], res.stability[s].stable ? "true" : "false")
+          << "turns " << turns << ", kp " << kp << ", speed " << s;
+      stable += res.stability[s].stable;
+    }
+  }
+  EXPECT_GE(stable, 2);  // Kp 6 at 120 turns is stable at both speeds
+  EXPECT_LE(stable, 6);
+  // The third candidate (140 turns, Kp 6) is the first of its geometry: both
+  // of its speeds' retained levels are counted in the port form.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(dir.File("g/store.sqlite").c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db,
+                               "select eval_id, json_extract(details, '$.counted.ports') from "
+                               "evaluations order by eval_id",
+                               -1, &q, nullptr),
+            SQLITE_OK);
+  std::vector<int> ports;
+  while (sqlite3_step(q) == SQLITE_ROW) ports.push_back(sqlite3_column_int(q, 1));
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+  ASSERT_EQ(ports.size(), 4u);
+  EXPECT_EQ(ports[0], 0);  // a plant's first design: eigenvalues
+  EXPECT_EQ(ports[1], 0);  // the same geometry: the plain counter
+  EXPECT_GE(ports[2], 2);  // a new geometry: the port form
 }
 
 }  // namespace

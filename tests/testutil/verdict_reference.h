@@ -50,7 +50,13 @@ class VerdictReference {
   /// DecideCount: close calls decided on the full model, an uncertified
   /// count by eigenvalues). `certified`: no level needed the eigenvalues for
   /// another reason than a close call.
+  ///
+  /// A case with another actuator geometry is counted as a sweep over
+  /// geometry counts it: on the port-form counters of the nominal geometry's
+  /// loop (its basis) at that speed, the design's actuators from its own
+  /// geometry (analysis/stability_count.h "Geometry changes").
   VerdictOutcome Counted(const VerdictCase& c) {
+    if (c.turns != 1.0 || c.bias != 1.0) return CountedPorts(c);
     Loop& loop = LoopOf(c);
     const double w = RpmToRadPerSec(c.rpm);
     const auto k = AnalysedControllerBlocks(*loop.solver, Specs(loop, c), w);
@@ -76,6 +82,33 @@ class VerdictReference {
     return out;
   }
 
+  VerdictOutcome CountedPorts(const VerdictCase& c) {
+    VerdictCase nominal = c;
+    nominal.turns = nominal.bias = 1.0;
+    Loop& loop = LoopOf(nominal);
+    const double w = RpmToRadPerSec(c.rpm);
+    ClosedLoopDefinition def = loop.setup.def;
+    def.controllers = Specs(loop, c);
+    def.bearings = Bearings(c);
+    const auto k = AnalysedAxisDesigns(*loop.solver, def.bearings, def.controllers, w);
+    std::optional<Descriptor> full_model;
+    const std::function<Descriptor()> full = [&] {
+      if (!full_model) full_model = ToDescriptor(AssembleClosedLoop(def, w));
+      return *full_model;
+    };
+    VerdictOutcome out;
+    for (int level = 0; level < 2; ++level) {
+      const StabilityCounter& counter = CounterOf(loop, w, level + 2);
+      const DecidedCount r = DecideCount(&counter, counter.plant(), k, full);
+      out.certified &= r.reason.empty();
+      out.refined += r.refined;
+      out.full_eigen |= r.full_eigen;
+      out.counted[level] = r.unstable;
+    }
+    out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
+    return out;
+  }
+
   /// The unstable eigenvalues of the reduced loop at the retained level.
   int ReducedEigenvalueCount(const VerdictCase& c) {
     Loop& loop = LoopOf(c);
@@ -87,9 +120,12 @@ class VerdictReference {
   /// And the full model's unstable eigenvalues.
   VerdictOutcome Check(const VerdictCase& c) {
     VerdictOutcome out = Counted(c);
-    Loop& loop = LoopOf(c);
+    VerdictCase nominal = c;
+    nominal.turns = nominal.bias = 1.0;
+    Loop& loop = LoopOf(nominal);
     ClosedLoopDefinition def = loop.setup.def;
     def.controllers = Specs(loop, c);
+    def.bearings = Bearings(c);
     const double w = RpmToRadPerSec(c.rpm);
     const Eigen::MatrixXd A =
         Eigen::MatrixXd(ToStateSpace(ToDescriptor(AssembleClosedLoop(def, w))).A);
@@ -173,16 +209,22 @@ class VerdictReference {
     }
     return specs;
   }
+  // The study's bearings with the case's actuator geometry.
+  std::vector<BearingSpec> Bearings(const VerdictCase& c) const {
+    std::vector<BearingSpec> out = study_.bearings;
+    for (auto& b : out) {
+      b.actuator.turns = static_cast<int>(std::lround(b.actuator.turns * c.turns));
+      b.actuator.bias_current *= c.bias;
+    }
+    return out;
+  }
   Loop& LoopOf(const VerdictCase& c) {
     const auto key = std::make_pair(c.turns, c.bias);
     auto it = loops_.find(key);
     if (it != loops_.end()) return *it->second;
     auto loop = std::make_unique<Loop>();
     loop->study = study_;
-    for (auto& b : loop->study.bearings) {
-      b.actuator.turns = static_cast<int>(std::lround(b.actuator.turns * c.turns));
-      b.actuator.bias_current *= c.bias;
-    }
+    loop->study.bearings = Bearings(c);
     loop->setup = MakeClosedLoopSetup(loop->study);
     loop->solver = std::make_unique<ClosedLoopModalSolver>(*loop->setup.model, loop->setup.def,
                                                            loop->setup.basis_K,
@@ -190,17 +232,24 @@ class VerdictReference {
     if (loops_.size() > 8) loops_.clear();
     return *(loops_[key] = std::move(loop));
   }
+  // Level 0 and 1: the retained and the check level; 2 and 3: the same in
+  // the port form.
   StabilityCounter& CounterOf(Loop& loop, double w, int level) {
     if (loop.counters.size() > 16 && !loop.counters.count({w, level}))
-      loop.counters.clear();  // about 8 MB each
+      loop.counters.clear();  // about 8 MB each (port form 25 MB)
     auto& slot = loop.counters[{w, level}];
     if (!slot) {
-      const int m = level == 0 ? loop.solver->retained_modes() : loop.solver->check_modes();
+      const int m = level % 2 == 0 ? loop.solver->retained_modes() : loop.solver->check_modes();
       StabilityCountOptions o;
       o.w_ref = 2 * 3.14159265358979323846 * loop.solver->band_hz();
-      slot = std::make_unique<StabilityCounter>(
-          loop.solver->Plant(w, m),
-          AnalysedControllerBlocks(*loop.solver, loop.setup.def.controllers, w), o);
+      const ClosedLoopDefinition& def = loop.setup.def;
+      slot = level < 2
+                 ? std::make_unique<StabilityCounter>(
+                       loop.solver->Plant(w, m),
+                       AnalysedControllerBlocks(*loop.solver, def.controllers, w), o)
+                 : std::make_unique<StabilityCounter>(
+                       loop.solver->PortPlant(w, m),
+                       AnalysedAxisDesigns(*loop.solver, def.bearings, def.controllers, w), o);
     }
     return *slot;
   }

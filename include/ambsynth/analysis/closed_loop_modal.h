@@ -119,10 +119,17 @@ struct AnalysedLoop {
 /// (sampled data, T > 0: x[k+1] = A x[k] + B u[k]), e = C x, with u_j the
 /// output and e_j the input (without injection) of axis j's controller. The
 /// analysed loop is this plant closed by the controllers (CloseAtControllers).
+///
+/// The port form (ClosedLoopModalSolver::PortPlant, continuous loops): the
+/// loop split at the actuators as well, `ports` true, u_j the force F_j
+/// along axis j and e the stacked [ctrl_in; r; r'] (3 rows per axis, in
+/// groups: C has 3 na rows), closed per axis by its controller and its
+/// actuator (system/closed_loop.h AssemblePortPlant, ActuatorModel).
 struct LoopPlant {
   Eigen::MatrixXd A, B, C;
   double T = 0.0;
   int structural_modes = 0;
+  bool ports = false;
   std::vector<SignalInfo> states;
 };
 
@@ -273,6 +280,11 @@ class ClosedLoopModalSolver {
   LoopPlant Plant(double omega, int m = 0) const;
   std::vector<StateSpace> Controllers(const std::vector<ControllerSpec>& controllers,
                                       double omega) const;
+  /// The reduced port form of the loop at `omega` with `m` modes (LoopPlant):
+  /// it does not depend on the actuators, the amplifiers or the controllers.
+  /// Continuous loops only (analog controllers or the delay model); throws
+  /// std::invalid_argument for the exact sampled-data loop.
+  LoopPlant PortPlant(double omega, int m = 0) const;
   bool sampled() const { return IsSampledData(def_.controllers) && !options_.delay_model; }
   const ClosedLoopModalOptions& options() const { return options_; }
 

@@ -86,11 +86,40 @@ struct StabilityCount {
 /// discrete matrices, as the plant): the transfer is the product.
 using ControllerBlocks = std::vector<StateSpace>;
 
+/// One axis of a port-form plant (LoopPlant::ports): its controller chain and
+/// its actuator (system/closed_loop.h ActuatorModel: inputs [u, r, r'],
+/// output F, at most 16 states).
+struct AxisDesign {
+  ControllerBlocks controller;
+  StateSpace actuator;
+};
+
+/// Geometry changes. A new actuator geometry (turns, gap, pole area, bias)
+/// changes Ks, Ki, L, R, the back-EMF and the current loop inside the plant
+/// the controllers close, so the plant of a design is no longer the base's.
+/// The port form splits the loop at the actuators as well: the plant
+/// (ClosedLoopModalSolver::PortPlant) is then the structure, sensors and
+/// anti-alias filters alone, the same for every geometry and controller, and
+/// axis j is closed by H_j = [A_u K_j, A_r, A_v] (its actuator's responses to
+/// u, r, r', the first one through the controller), a 1 x 3 row:
+///
+///   det(x I - A) / det(x I - A0) = [det(x I - Ah) / det(x I - Ah0)] f(x),
+///   f(x) = det(I - (H(x) - H0(x)) T0(x)),  T0 = (I - P H0)^-1 P,
+///
+/// T0 the base closed loop's transfer from a force added at the ports to
+/// [e; r; r'] (3 na x na), Ah the controllers' and actuators' states: the
+/// same count as above with Zk the unstable poles of the controllers and
+/// actuators. The port plant's reduced basis is the base design's (the
+/// pseudo-modal basis of the bearings' nominal stiffness at the base
+/// geometry): another geometry is analysed in that basis, its close calls
+/// refined on its own full model as before.
 class StabilityCounter {
  public:
   /// `plant` and the base controllers (one chain per axis) at one speed.
   StabilityCounter(LoopPlant plant, std::vector<ControllerBlocks> base,
                    StabilityCountOptions options);
+  /// A port-form plant (LoopPlant::ports) and the base design per axis.
+  StabilityCounter(LoopPlant ports, std::vector<AxisDesign> base, StabilityCountOptions options);
   ~StabilityCounter();
   StabilityCounter(const StabilityCounter&) = delete;
   StabilityCounter& operator=(const StabilityCounter&) = delete;
@@ -110,8 +139,14 @@ class StabilityCounter {
   /// s = w (-damping +- j sqrt(1 - damping^2)), w >= 0: the same count with
   /// Z0, Zk, Zk0 taken for that region). Thread-safe.
   StabilityCount Count(const std::vector<ControllerBlocks>& k, double damping = 0.0) const;
+  /// The same for a port-form counter: a design per axis.
+  StabilityCount Count(const std::vector<AxisDesign>& design, double damping = 0.0) const;
+  bool ports() const;
 
  private:
+  void Init(LoopPlant plant, std::vector<ControllerBlocks> base, std::vector<StateSpace> actuators);
+  StabilityCount CountDesign(const std::vector<ControllerBlocks>& k,
+                             const std::vector<StateSpace>* actuators, double damping) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -150,10 +185,22 @@ DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& plant
                          const std::function<Descriptor()>& full, bool report_close_calls = true,
                          double tolerance = 1e-9);
 
+/// The same for a port-form plant and counter (`counter` may be null).
+DecidedCount DecideCount(const StabilityCounter* counter, const LoopPlant& ports,
+                         const std::vector<AxisDesign>& design,
+                         const std::function<Descriptor()>& full, bool report_close_calls = true,
+                         double tolerance = 1e-9);
+
 /// The reference: the unstable eigenvalues (Re lambda > tolerance |lambda|,
 /// sampled data through log(z) / T) of `plant` closed by `k` (dgeevx).
 int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>& k,
                     double tolerance = 1e-9);
+int EigenvalueCount(const LoopPlant& ports, const std::vector<AxisDesign>& design,
+                    double tolerance = 1e-9);
+
+/// A port-form plant closed by a design per axis (states [plant; per axis the
+/// controller's then the actuator's]).
+Eigen::MatrixXd CloseAtPorts(const LoopPlant& ports, const std::vector<AxisDesign>& design);
 
 /// The controllers of `specs` at `omega` as the analysed model of `solver`
 /// realises them, block by block (the delay-model chain, control/controller.h
@@ -162,5 +209,12 @@ int EigenvalueCount(const LoopPlant& plant, const std::vector<ControllerBlocks>&
 std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolver& solver,
                                                        const std::vector<ControllerSpec>& specs,
                                                        double omega);
+
+/// The design of every axis of `bearings` (axis j: bearing j / 2) for a
+/// port-form plant of `solver` (continuous): AnalysedControllerBlocks and
+/// ActuatorModel.
+std::vector<AxisDesign> AnalysedAxisDesigns(const ClosedLoopModalSolver& solver,
+                                            const std::vector<BearingSpec>& bearings,
+                                            const std::vector<ControllerSpec>& specs, double omega);
 
 }  // namespace ambsynth

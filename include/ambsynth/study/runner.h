@@ -19,12 +19,13 @@ namespace ambsynth {
 
 /// What the counted verdicts of a run did (analyses.closed_loop.verdict: count).
 struct CountStats {
-  int counts = 0;                    ///< root counts (speeds x levels)
-  int escalated = 0;                 ///< decided by the reduced eigenvalues (close calls included)
-  int refined = 0;                   ///< close-call roots decided on the full model
-  int full_model = 0;                ///< levels the dense full model decided
-  int close_calls = 0;               ///< sampled data: close calls left to the reduced model
-  long points = 0;                   ///< contour evaluations
+  int counts = 0;       ///< root counts (speeds x levels)
+  int escalated = 0;    ///< decided by the reduced eigenvalues (close calls included)
+  int refined = 0;      ///< close-call roots decided on the full model
+  int full_model = 0;   ///< levels the dense full model decided
+  int close_calls = 0;  ///< sampled data: close calls left to the reduced model
+  int ports = 0;        ///< levels counted in the port form (another actuator geometry, same plant)
+  long points = 0;      ///< contour evaluations
   std::vector<std::string> reasons;  ///< the first few escalations' reasons
 };
 

@@ -122,6 +122,12 @@ struct ClosedLoopAnalysisSpec {
   bool count = false;
   /// Set by the study engine for its evaluations (engine/sweep.cc).
   bool evaluation = false;
+  /// Set by the study engine with `count`: the base study's Ks per bearing
+  /// (N/m) as the basis's nominal stiffness, so that candidates that change
+  /// the actuator geometry share one basis and the per-speed port-form
+  /// counters (analysis/stability_count.h "Geometry changes"); empty: each
+  /// candidate's own Ks.
+  std::vector<double> basis_ks;
 };
 
 struct SensitivitySpec {

@@ -117,6 +117,23 @@ struct ClosedLoopBlocks {
 /// chains of the continuous analysis close (analysis/stability_count.h).
 enum class ControllerForm { kStates, kOpen, kPlant };
 
+/// The loop split at the actuators, for designs that change the actuator
+/// geometry (analysis/stability_count.h): the structure without the bearings'
+/// negative stiffness (K + Omega Kc), the sensors and anti-alias filters, no
+/// current loops; inputs "port.<b>.<axis>" (N, a force F_j along t_j: on the
+/// rotor node, its reaction on the stator node), outputs per group of axes
+/// ctrl_in (e_j, V), disp (r_j = t_j^T q, m), "disp_rate.<b>.<axis>" (r_j',
+/// m/s). Closing axis j with ActuatorModel(bearing) driven by its controller
+/// (u_j = K_j e_j) gives the kStates loop (continuous controllers and delay
+/// models) with the same eigenvalues.
+ClosedLoopBlocks AssemblePortPlant(const ClosedLoopDefinition& def, double omega);
+
+/// A bearing axis's actuator as AssembleClosedLoop models it: the amplifier
+/// delay (Pade, kPlant/kStates), the current loop, the eddy-current lag and the
+/// force, inputs [u (controller output, V), r_j (m), r_j' (m/s)], output
+/// F_j = Ki ic (or ie) + Ks r_j (N). States [delay; ic; z; ie].
+StateSpace ActuatorModel(const BearingSpec& bearing);
+
 /// Pade order of the delay model of a digital controller (kStates).
 inline constexpr int kDelayModelPadeOrder = 4;
 
