@@ -11,6 +11,7 @@ const std::vector<const AnalysisModule*>& AnalysisModules() {
       &UcsMapAnalysis(),
       &FrequencyResponseAnalysis(),
       &TimeSimulationAnalysis(),
+      &ModelReductionAnalysis(),
   };
   return modules;
 }

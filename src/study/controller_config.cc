@@ -9,6 +9,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "ambsynth/control/pole_placement.h"
+#include "ambsynth/magnetics/actuator.h"
 #include "ambsynth/study/config_reader.h"
 
 namespace ambsynth {
@@ -144,6 +146,68 @@ ControllerSpec ParseChain(MapReader& r) {
   return c;
 }
 
+// `pole_placement` (control/pole_placement.h): the PID gains of each axis
+// from its bearing (Ki, Ks, amplifier, sensor) and the requested poles.
+struct PolePlacementRequest {
+  const ConfigNode* node = nullptr;
+  double mass = 0.0;
+  DesiredCubic cubic;
+  double w0 = 0.0;
+  bool current_loop = true;
+  std::optional<double> tau_int;
+};
+
+PolePlacementRequest ParsePolePlacement(const ConfigNode& n) {
+  MapReader r(n, "pole_placement");
+  PolePlacementRequest q;
+  q.node = &n;
+  q.mass = r.Quantity("mass", dim::Mass());
+  if (!(q.mass > 0)) r.Fail("mass", "the mass the axis carries must be positive");
+  q.w0 = r.Quantity("natural_frequency", dim::Frequency());
+  const double zeta = r.Quantity("damping", dim::None());
+  const double alpha = r.Quantity("alpha", dim::None(), 1.0);
+  if (!(q.w0 > 0)) r.Fail("natural_frequency", "must be positive");
+  if (!(zeta > 0))
+    r.Fail("damping",
+           "the requested damping ratio must be positive (a pole in the left half-plane)");
+  if (!(alpha > 0))
+    r.Fail("alpha", "must be positive (the real pole -alpha w0 in the left half-plane)");
+  q.cubic = DesiredCubic::FromSeedForm(q.w0, zeta, alpha);
+  q.current_loop = r.Choice("current", {"amplifier", "ideal"}, "amplifier") == "amplifier";
+  r.Finish();
+  return q;
+}
+
+void PlaceAxis(const PolePlacementRequest& q, const BearingSpec& bs, int axis, ControllerSpec* c) {
+  const Actuator act(bs.actuator);
+  const Amplifier amp(bs.amplifier, act.Resistance(), act.Inductance());
+  RigidAxisPlant p;
+  p.mass = q.mass;
+  p.ki = act.Ki();
+  p.ks = act.Ks();
+  p.amplifier_gain = amp.gain();
+  p.current_corner = q.current_loop ? amp.CornerRadPerSec() : 0.0;
+  p.sensor_gain = (axis == 0 ? bs.sensor_x : bs.sensor_y).gain;
+  PidPlacement g;
+  try {
+    g = PlacePidPoles(p, q.cubic);
+  } catch (const std::invalid_argument& e) {
+    // The requested frequency is what the plant cannot follow (or the pole
+    // placement as a whole when the bearing is not physical).
+    const ConfigNode* f = q.node->Find("natural_frequency");
+    throw InputError(f ? f->mark() : q.node->mark(),
+                     fmt::format("controller: {} (bearing '{}' axis {})", e.what(), bs.name,
+                                 axis == 0 ? "x" : "y"),
+                     f ? "natural_frequency" : "pole_placement", f ? f->scalar() : "{...}");
+  }
+  c->kp = g.kp;
+  c->kd = g.kd;
+  // Kint / (tau_int s + 1) acts as KI / s above 1 / tau_int: by default that
+  // corner is 1000 times below the requested natural frequency.
+  if (c->tau_int <= 0) c->tau_int = 1000.0 / q.w0;
+  c->kint = g.ki * c->tau_int;
+}
+
 }  // namespace
 
 std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
@@ -188,12 +252,16 @@ std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
     } else {
       axes = {{0, &item}, {1, &item}};
     }
+    std::optional<PolePlacementRequest> request;
+    if (const ConfigNode* pn = r.Node("pole_placement")) request = ParsePolePlacement(*pn);
     ControllerSpec c = ParseChain(r);
     r.Finish();
-    try {
-      CheckController(c);
-    } catch (const std::invalid_argument& e) {
-      ThrowAtField(e, item, "controller");
+    if (!request) {
+      try {
+        CheckController(c);
+      } catch (const std::invalid_argument& e) {
+        ThrowAtField(e, item, "controller");
+      }
     }
     for (int b : which)
       for (const auto& [a, mark] : axes) {
@@ -203,8 +271,21 @@ std::vector<ControllerSpec> ParseControllers(const ConfigNode& node,
                            fmt::format("controller: bearing '{}' axis {} already has a controller",
                                        bearings[b].name, a == 0 ? "x" : "y"),
                            "axes", a == 0 ? "x" : "y");
-        slot = c;
+        ControllerSpec axis = c;
+        if (request) {
+          PlaceAxis(*request, bearings[b], a, &axis);
+          try {
+            CheckController(axis);
+          } catch (const std::invalid_argument& e) {
+            ThrowAtField(e, item, "controller");
+          }
+        }
+        slot = axis;
       }
+    if (request)
+      for (const char* k : {"kp", "kd", "kint"})
+        if (r.Has(k))
+          r.Fail(k, "the gains come from 'pole_placement': give one or the other, not both");
   }
   std::vector<ControllerSpec> result;
   for (size_t j = 0; j < naxes; ++j) {

@@ -105,6 +105,18 @@ std::vector<Case> Cases() {
       {"DigitalUnknownKey", 20, "tau_int: 50 s",
        "tau_int: 50 s\n    digital: {sample_rate: 20 kHz, prewrap: true}", "did you mean 'prewarp'",
        "prewrap", "true", 21},
+      // PID gains by pole placement (control/pole_placement.h) instead of kp on line 16.
+      {"PolePlacementNegativeDamping", 16, "kp: 2",
+       "pole_placement: {mass: 4 kg, natural_frequency: 60 Hz, damping: -0.2}",
+       "damping ratio must be positive", "damping", "-0.2"},
+      // 900 Hz at damping 0.7, alpha 1: the poles' sum 13.6e3 1/s is beyond the
+      // fixture's 2 kHz (12.6e3 rad/s) current loop.
+      {"PolePlacementTooFastForTheCurrentLoop", 16, "kp: 2",
+       "pole_placement: {mass: 4 kg, natural_frequency: 900 Hz, damping: 0.7}",
+       "need a faster current loop", "natural_frequency", "900 Hz"},
+      {"PolePlacementWithGains", 16, "kp: 2",
+       "pole_placement: {mass: 4 kg, natural_frequency: 60 Hz, damping: 0.5}",
+       "give one or the other, not both", "kd", "0.002 s", 17},
       // gain_as on centre/gain leads (line 22) and not on zero/pole/gain leads (line 23).
       {"LeadGainDbNegative", 22, "gain: 4}", "gain: -3, gain_as: dB}", "must be positive", "gain",
        "-3"},
