@@ -48,6 +48,20 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// n points of a two-dimensional Latin hypercube on [0, 1)^2 (seeded).
+std::vector<std::pair<double, double>> LatinSquare(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<double> a(n), b(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+    b[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
+  }
+  std::shuffle(b.begin(), b.end(), rng);
+  std::vector<std::pair<double, double>> out;
+  for (int i = 0; i < n; ++i) out.emplace_back(a[i], b[i]);
+  return out;
+}
+
 struct Fixture {
   Study study = LoadStudy(std::string(AMBSYNTH_SOURCE_DIR) + "/studies/flywheel_rootlocus.yaml");
   ClosedLoopSetup setup = MakeClosedLoopSetup(study);
@@ -64,15 +78,7 @@ struct Fixture {
       dense_s = std::min(dense_s, SecondsOf([&] {
                            benchmark::DoNotOptimize(GeneralEigen(dense, false).values.data());
                          }));
-    std::mt19937 rng(2026);
-    const int n = 200;
-    std::vector<double> a(n), b(n);
-    for (int i = 0; i < n; ++i) {
-      a[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
-      b[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
-    }
-    std::shuffle(b.begin(), b.end(), rng);
-    for (int i = 0; i < n; ++i) designs.emplace_back(80.0 * a[i], 0.05 * b[i]);
+    for (const auto& [a, b] : LatinSquare(200, 2026)) designs.emplace_back(80.0 * a, 0.05 * b);
   }
   std::vector<ControllerSpec> Specs(double kp, double kd) const {
     std::vector<ControllerSpec> s = setup.def.controllers;
@@ -184,20 +190,13 @@ void BM_Verdict_GeometryChangePorts(benchmark::State& state) {
   const StabilityCounter retained(solver.PortPlant(f.w, solver.retained_modes()), base, co);
   const StabilityCounter check(solver.PortPlant(f.w, solver.check_modes()), base, co);
   // 40 geometries: turns and bias current each within +-15 % (Latin hypercube).
-  std::mt19937 rng(7);
   const int n = 40;
-  std::vector<double> a(n), b(n);
-  for (int i = 0; i < n; ++i) {
-    a[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
-    b[i] = (i + std::uniform_real_distribution<double>(0, 1)(rng)) / n;
-  }
-  std::shuffle(b.begin(), b.end(), rng);
   std::vector<std::vector<BearingSpec>> geometries;
-  for (int i = 0; i < n; ++i) {
+  for (const auto& [a, b] : LatinSquare(n, 7)) {
     std::vector<BearingSpec> g = f.setup.def.bearings;
     for (auto& bs : g) {
-      bs.actuator.turns = static_cast<int>(std::lround(bs.actuator.turns * (0.85 + 0.3 * a[i])));
-      bs.actuator.bias_current *= 0.85 + 0.3 * b[i];
+      bs.actuator.turns = static_cast<int>(std::lround(bs.actuator.turns * (0.85 + 0.3 * a)));
+      bs.actuator.bias_current *= 0.85 + 0.3 * b;
     }
     geometries.push_back(std::move(g));
   }

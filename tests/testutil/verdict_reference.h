@@ -69,17 +69,10 @@ class VerdictReference {
       }
       return *full_model;
     };
-    VerdictOutcome out;
-    for (int level = 0; level < 2; ++level) {
+    return BothLevels([&](int level) {
       const StabilityCounter& counter = CounterOf(loop, w, level);
-      const DecidedCount r = DecideCount(&counter, counter.plant(), k, full);
-      out.certified &= r.reason.empty();
-      out.refined += r.refined;
-      out.full_eigen |= r.full_eigen;
-      out.counted[level] = r.unstable;
-    }
-    out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
-    return out;
+      return DecideCount(&counter, counter.plant(), k, full);
+    });
   }
 
   VerdictOutcome CountedPorts(const VerdictCase& c) {
@@ -96,17 +89,10 @@ class VerdictReference {
       if (!full_model) full_model = ToDescriptor(AssembleClosedLoop(def, w));
       return *full_model;
     };
-    VerdictOutcome out;
-    for (int level = 0; level < 2; ++level) {
+    return BothLevels([&](int level) {
       const StabilityCounter& counter = CounterOf(loop, w, level + 2);
-      const DecidedCount r = DecideCount(&counter, counter.plant(), k, full);
-      out.certified &= r.reason.empty();
-      out.refined += r.refined;
-      out.full_eigen |= r.full_eigen;
-      out.counted[level] = r.unstable;
-    }
-    out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
-    return out;
+      return DecideCount(&counter, counter.plant(), k, full);
+    });
   }
 
   /// The unstable eigenvalues of the reduced loop at the retained level.
@@ -190,6 +176,19 @@ class VerdictReference {
   }
 
  private:
+  // The outcome of a decision at the retained (0) and the check level (1).
+  static VerdictOutcome BothLevels(const std::function<DecidedCount(int)>& decide) {
+    VerdictOutcome out;
+    for (int level = 0; level < 2; ++level) {
+      const DecidedCount r = decide(level);
+      out.certified &= r.reason.empty();
+      out.refined += r.refined;
+      out.full_eigen |= r.full_eigen;
+      out.counted[level] = r.unstable;
+    }
+    out.counted_stable = out.counted[0] == 0 && out.counted[1] == 0;
+    return out;
+  }
   static std::vector<std::string> Overrides(std::vector<std::string> o) {
     o.insert(o.begin(), "numerics.sampled_data=delay_model");
     return o;
