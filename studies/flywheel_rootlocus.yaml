@@ -5,8 +5,9 @@
 # 24,786 verdicts, each over every retained mode of the exact sampled-data
 # loop, at the retained level and the finer check level.
 #
-# Run (the seed's whole search; measured 14-21 s wall on an idle 2-core
-# machine, 27-40 s CPU, 2026-12-22, the spread between sessions):
+# Run (the seed's whole search; measured 12-21 s wall on an idle 2-core
+# machine, 22-40 s CPU, 2026-12-22, the spread between sessions; latest
+# 11.9 s wall, 21.7 s CPU):
 #   ambsynth run studies/flywheel_rootlocus.yaml --out /tmp/rootlocus --jobs 2
 # which is the same as the issue's
 #   --set sweep.variables.kp.points=81 --set sweep.variables.kd.points=51
