@@ -12,6 +12,7 @@ const std::vector<const AnalysisModule*>& AnalysisModules() {
       &FrequencyResponseAnalysis(),
       &TimeSimulationAnalysis(),
       &ModelReductionAnalysis(),
+      &IdentificationAnalysis(),
   };
   return modules;
 }

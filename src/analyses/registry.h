@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ambsynth/analyses/frequency_response.h"
+#include "ambsynth/analyses/identification.h"
 #include "ambsynth/analyses/model_reduction.h"
 #include "ambsynth/analyses/time_simulation.h"
 #include "ambsynth/analyses/ucs_map.h"

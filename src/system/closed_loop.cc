@@ -579,6 +579,29 @@ ClosedLoopBlocks AssemblePortPlant(const ClosedLoopDefinition& def, double omega
   return b;
 }
 
+StateSpace ClosedLoopStateSpace(const ClosedLoopDefinition& def, double omega,
+                                const std::vector<std::string>& inputs,
+                                const std::vector<std::string>& outputs) {
+  const Descriptor d = ToDescriptor(AssembleClosedLoop(def, omega));
+  const SparseStateSpace ss = ToStateSpace(d);
+  const Eigen::MatrixXd B(ss.B), C(ss.C), D(ss.D);
+  std::vector<int> in, out;
+  for (const auto& n : inputs) in.push_back(SignalIndex(d.inputs, n));
+  for (const auto& n : outputs) out.push_back(SignalIndex(d.outputs, n));
+  StateSpace g;
+  g.A = Eigen::MatrixXd(ss.A);
+  g.B.resize(g.A.rows(), static_cast<long>(in.size()));
+  g.C.resize(static_cast<long>(out.size()), g.A.cols());
+  g.D.resize(static_cast<long>(out.size()), static_cast<long>(in.size()));
+  for (size_t i = 0; i < in.size(); ++i) g.B.col(static_cast<long>(i)) = B.col(in[i]);
+  for (size_t k = 0; k < out.size(); ++k) {
+    g.C.row(static_cast<long>(k)) = C.row(out[k]);
+    for (size_t i = 0; i < in.size(); ++i)
+      g.D(static_cast<long>(k), static_cast<long>(i)) = D(out[k], in[i]);
+  }
+  return g;
+}
+
 Descriptor ToDescriptor(const ClosedLoopBlocks& b) {
   const int nq = b.nq(), nw = b.nw(), n = b.states();
   const int nu = static_cast<int>(b.inputs.size()), ny = static_cast<int>(b.outputs.size());

@@ -1,4 +1,5 @@
-// The model_reduction analysis module (src/analyses/model_reduction) on
+// The model_reduction and identification analysis modules
+// (src/analyses/model_reduction, src/analyses/identification) on
 // studies/seesaw000_closedloop.yaml: registration; balanced truncation within
 // its error bound (theory: ||G - G_r||_inf <= 2 sum of the removed Hankel
 // singular values); the exported reduced model reproduces the written
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "ambsynth/analyses/identification.h"
 #include "ambsynth/control/model_reduction.h"
 #include "ambsynth/study/runner.h"
 #include "ambsynth/study/study_config.h"
@@ -30,6 +32,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 TEST(ModelReductionModule, IsRegistered) {
   EXPECT_EQ(FindAnalysisModule("model_reduction"), &ModelReductionAnalysis());
+  EXPECT_EQ(FindAnalysisModule("identification"), &IdentificationAnalysis());
   EXPECT_EQ(ModelReductionAnalysis().stage(), AnalysisStage::kClosedLoop);
 }
 
@@ -88,6 +91,21 @@ TEST(ModelReductionModule, SeesawReducedToTenStates) {
     }
   }
   EXPECT_TRUE(found);
+  // Identification (the study's identification block): noise-free data of the
+  // 4-state sampled plant, ARX orders its own, so the recursive estimate
+  // converges to the plant's exact coefficients; the floor is the prior's
+  // regularisation (P0 = 1e10 I), measured 1.7e-5: bound 1e-4. The error
+  // falls by at least 1e4 over the run.
+  const auto id = ReadCsvCells(out + "/identification.csv");
+  ASSERT_EQ(id.size(), 4001u);
+  const double first = std::stod(id[1][1]), last = std::stod(id.back()[1]);
+  EXPECT_LT(last, 1e-4);
+  EXPECT_GT(first / last, 1e4);
+  EXPECT_NEAR(summary["identification"]["parameter_error"].get<double>(), last, 1e-9);
+  const auto par = ReadCsvCells(out + "/identification_parameters.csv");
+  ASSERT_EQ(par.size(), 10u);  // a_1..a_4, b_0..b_4
+  EXPECT_EQ(par[5][0], "b_0");
+  EXPECT_NEAR(std::stod(par[5][2]), 1.0, 1e-12);  // the sensitivity's feedthrough
 }
 
 TEST(ModelReductionModule, BadBlocksAreRefused) {
@@ -96,11 +114,14 @@ TEST(ModelReductionModule, BadBlocksAreRefused) {
   struct Case {
     std::string from, to, key, value;
   };
-  for (const Case& c : {Case{"states: 10", "states: 0", "states", "0"},
-                        Case{"inputs: [force.n1.y, force.n81.y]",
-                             "inputs: [force.n1.y, force.n2.y]", "inputs", "force.n2.y"},
-                        Case{"    states: 10", "    states: 10\n    methods: [modal, hankel]",
-                             "methods", "hankel"}}) {
+  for (const Case& c :
+       {Case{"states: 10", "states: 0", "states", "0"},
+        Case{"inputs: [force.n1.y, force.n81.y]", "inputs: [force.n1.y, force.n2.y]", "inputs",
+             "force.n2.y"},
+        Case{"    states: 10", "    states: 10\n    methods: [modal, hankel]", "methods", "hankel"},
+        Case{"    p0: 1e10", "    p0: 1e10\n    forgetting: 1.5", "forgetting", "1.5"},
+        Case{"    p0: 1e10", "    p0: 1e10\n    forgetting: 0", "forgetting", "0"},
+        Case{"    samples: 4000", "    samples: 4000\n    orders: {na: -1}", "na", "-1"}}) {
     TempDir dir;
     std::string text = base;
     const size_t at = text.find(c.from);

@@ -134,6 +134,14 @@ ClosedLoopBlocks AssemblePortPlant(const ClosedLoopDefinition& def, double omega
 /// F_j = Ki ic (or ie) + Ks r_j (N). States [delay; ic; z; ie].
 StateSpace ActuatorModel(const BearingSpec& bearing);
 
+/// The kStates loop at `omega` between named inputs and outputs as one dense
+/// state-space model (every state; E^-1 applied): for analyses of the whole
+/// loop that are dense anyway (model reduction, identification). An unknown
+/// signal name is a std::logic_error (SignalIndex; names are checked at load).
+StateSpace ClosedLoopStateSpace(const ClosedLoopDefinition& def, double omega,
+                                const std::vector<std::string>& inputs,
+                                const std::vector<std::string>& outputs);
+
 /// Pade order of the delay model of a digital controller (kStates).
 inline constexpr int kDelayModelPadeOrder = 4;
 

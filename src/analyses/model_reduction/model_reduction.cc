@@ -146,25 +146,8 @@ class ModelReductionModule final : public AnalysisModule {
     const auto& o = static_cast<const ModelReductionOptions&>(options);
     auto out = std::make_unique<ModelReductionOutput>();
     ModelReductionOutput& r = *out;
-    const ClosedLoopBlocks blocks = AssembleClosedLoop(*context.loop, o.speed);
-    const Descriptor d = ToDescriptor(blocks);
-    const SparseStateSpace ss = ToStateSpace(d);
-    StateSpace g;
-    g.A = Eigen::MatrixXd(ss.A);
-    const Eigen::MatrixXd B(ss.B), C(ss.C), D(ss.D);
-    r.full_states = static_cast<int>(g.A.rows());
-    g.B.resize(g.A.rows(), static_cast<long>(o.inputs.size()));
-    g.C.resize(static_cast<long>(o.outputs.size()), g.A.cols());
-    g.D.resize(static_cast<long>(o.outputs.size()), static_cast<long>(o.inputs.size()));
-    for (size_t i = 0; i < o.inputs.size(); ++i)
-      g.B.col(static_cast<long>(i)) = B.col(SignalIndex(d.inputs, o.inputs[i]));
-    for (size_t k = 0; k < o.outputs.size(); ++k) {
-      const int row = SignalIndex(d.outputs, o.outputs[k]);
-      g.C.row(static_cast<long>(k)) = C.row(row);
-      for (size_t i = 0; i < o.inputs.size(); ++i)
-        g.D(static_cast<long>(k), static_cast<long>(i)) =
-            D(row, SignalIndex(d.inputs, o.inputs[i]));
-    }
+    const StateSpace g = ClosedLoopStateSpace(*context.loop, o.speed, o.inputs, o.outputs);
+    r.full_states = g.states();
     r.inputs = o.inputs;
     r.outputs = o.outputs;
     r.frequencies = o.frequencies;
