@@ -124,8 +124,11 @@ try {
       // coil poles off until asked for; the view on the controller's band.
       const c = fig("plot-campbell-closed");
       if (c) {
+        // Crossings need a speed range (a loop analysed at one speed, a
+        // non-spinning beam at rest, has none to show).
+        const speeds = new Set(c._fullData.filter((t) => t.name && t.name.endsWith(" whirl")).flatMap((t) => finite(t.x)));
         const x = trace(c, "crossings (closed loop)");
-        if (!x || finite(x.x).length === 0) out.push("closed-loop Campbell: no crossing markers");
+        if (speeds.size > 1 && (!x || finite(x.x).length === 0)) out.push("closed-loop Campbell: no crossing markers");
         const p = trace(c, "controller, sensor and coil poles");
         if (p && p.visible !== "legendonly") out.push("closed-loop Campbell: controller poles shown by default");
         const ys = c._fullData.filter((t) => t.visible === true && t.name && t.name.endsWith(" whirl")).flatMap((t) => finite(t.y));

@@ -42,6 +42,9 @@ FAST=(--set analyses.closed_loop.speeds.points=5 --set analyses.harmonic_respons
 # The time_simulation module's figures (time traces, orbits).
 "$exe" run tests/analyses/data/time_step.yaml --out "$work/time_step" >/dev/null 2>"$work/log8" ||
   { cat "$work/log8"; exit 1; }
+# The model_reduction and identification modules' figures (the see-saw at rest).
+"$exe" run studies/seesaw000_closedloop.yaml --out "$work/seesaw_closedloop" >/dev/null \
+  2>"$work/log9" || { cat "$work/log9"; exit 1; }
 "$exe" compare "$work/flywheel_baseline" "$work/flywheel_kd28e-4" "$work/sweep_small:3" --out "$work/compare.html" >/dev/null
 docs=()
 [ "${AMBSYNTH_UPDATE_DOCS:-0}" = 1 ] && docs=(--docs-shot "$src/docs/report.png")
@@ -49,4 +52,4 @@ node "$src/tests/browser/check_reports.mjs" --artifacts "$artifacts" "${docs[@]}
   "$work/flywheel_baseline/report.html" "$work/sweep_small/report.html" "$work/compare.html" \
   "$work/pareto_small/report.html" "$work/fit_small/report.html" \
   "$work/flywheel137_openloop/report.html" "$work/stability_map_small/report.html" \
-  "$work/time_step/report.html"
+  "$work/time_step/report.html" "$work/seesaw_closedloop/report.html"
