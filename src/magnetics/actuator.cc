@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -119,6 +120,21 @@ double Actuator::FluxLinkage(double x, double i) const {
   return kMu0 * spec_.turns * spec_.turns * spec_.pole_area * i / (2.0 * (ge_ - x * cos_a_));
 }
 
+double Actuator::ControlCurrentFor(double x, double force, bool* saturated) const {
+  const double i0 = spec_.bias_current;
+  if (saturated) *saturated = false;
+  const double hi = Force(x, i0), lo = Force(x, -i0);
+  if (force >= hi || force <= lo) {
+    if (saturated) *saturated = true;
+    return force >= hi ? i0 : -i0;
+  }
+  const double a1 = ge_ - x * cos_a_, a2 = ge_ + x * cos_a_;
+  const double p = 1.0 / (a1 * a1), q = 1.0 / (a2 * a2);
+  const double A = p - q, B = 2.0 * i0 * (p + q), G = A * i0 * i0 - force / k_;
+  const double disc = std::max(0.0, B * B - 4.0 * A * G);
+  return -2.0 * G / (B + std::sqrt(disc));
+}
+
 std::vector<std::string> Actuator::Warnings() const {
   std::vector<std::string> w;
   const ActuatorSpec& s = spec_;
@@ -138,9 +154,10 @@ std::vector<std::string> Actuator::Warnings() const {
   // Plausibility: radial AMB air gaps lie between about 0.2 and 2 mm; a gap
   // far outside (a value in the wrong unit, 0.5 m for 0.5 mm) is named.
   if (s.gap < 0.1e-3 || s.gap > 3e-3)
-    w.push_back(fmt::format("air gap {:.4g} mm is far outside AMB practice (0.1-3 mm): a value in "
-                            "the wrong unit? (a bare number is metres)",
-                            s.gap * 1e3));
+    w.push_back(
+        fmt::format("air gap {:.4g} mm is far outside AMB practice (0.1-3 mm): a value in "
+                    "the wrong unit? (a bare number is metres)",
+                    s.gap * 1e3));
   if (s.max_control_current > s.bias_current)
     w.push_back(fmt::format(
         "max control current {:.3g} A exceeds the bias {:.3g} A: beyond the bias one magnet is "

@@ -111,6 +111,15 @@ class Actuator {
   double Force(double x, double ic) const;
   /// Flux linkage of one coil (Wb) at displacement x towards its magnet, current i.
   double FluxLinkage(double x, double i) const;
+  /// The control current ic with Force(x, ic) = force: the exact inverse on
+  /// |ic| <= i0 (both coil currents non-negative, where the force rises
+  /// monotonically with ic; feedback linearisation). With p = 1/(ge - x cos a)^2,
+  /// q = 1/(ge + x cos a)^2 the force is the quadratic
+  ///   F / k = (p - q) ic^2 + 2 i0 (p + q) ic + (p - q) i0^2,
+  /// solved by the root continuous with the linear one, ic = -2 g / (b + sqrt(b^2 - 4 a g)).
+  /// A force outside [Force(x, -i0), Force(x, i0)] gives the limit current
+  /// and sets *saturated.
+  double ControlCurrentFor(double x, double force, bool* saturated = nullptr) const;
 
   /// Unsound-but-valid design points, as readable sentences.
   std::vector<std::string> Warnings() const;
