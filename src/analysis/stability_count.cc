@@ -1300,7 +1300,13 @@ std::vector<AxisDesign> AnalysedAxisDesigns(const ClosedLoopModalSolver& solver,
     throw std::invalid_argument("AnalysedAxisDesigns: the port form is continuous");
   if (specs.size() != 2 * bearings.size())
     throw std::invalid_argument("AnalysedAxisDesigns: one controller per bearing axis");
-  const std::vector<ControllerBlocks> k = AnalysedControllerBlocks(solver, specs, omega);
+  return AxisDesigns(AnalysedControllerBlocks(solver, specs, omega), bearings);
+}
+
+std::vector<AxisDesign> AxisDesigns(const std::vector<ControllerBlocks>& k,
+                                    const std::vector<BearingSpec>& bearings) {
+  if (k.size() != 2 * bearings.size())
+    throw std::invalid_argument("AxisDesigns: one controller chain per bearing axis");
   std::vector<AxisDesign> out;
   for (size_t j = 0; j < k.size(); ++j) {
     const bool same = j % 2 == 1;  // both axes of a bearing share its actuator

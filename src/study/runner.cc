@@ -499,8 +499,7 @@ StabilityMetrics CountedStability(const ClosedLoopModalSolver& solver, const std
       });
       d = DecideCount(counter.get(), counter->plant(), k, full, report, tol);
     } else if (ports_seen) {
-      const std::vector<AxisDesign> design =
-          AnalysedAxisDesigns(solver, def.bearings, def.controllers, omega);
+      const std::vector<AxisDesign> design = AxisDesigns(k, def.bearings);  // k realised above
       counter = cache->GetCounter(port_key, [&] {
         StabilityCountOptions po = co;
         po.memo_level = 13;  // 3 rows per axis: the memo is 3x larger per point

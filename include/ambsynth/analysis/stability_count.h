@@ -216,5 +216,9 @@ std::vector<ControllerBlocks> AnalysedControllerBlocks(const ClosedLoopModalSolv
 std::vector<AxisDesign> AnalysedAxisDesigns(const ClosedLoopModalSolver& solver,
                                             const std::vector<BearingSpec>& bearings,
                                             const std::vector<ControllerSpec>& specs, double omega);
+/// The same from chains already realised (AnalysedControllerBlocks), one per
+/// axis of `bearings`.
+std::vector<AxisDesign> AxisDesigns(const std::vector<ControllerBlocks>& k,
+                                    const std::vector<BearingSpec>& bearings);
 
 }  // namespace ambsynth
